@@ -1,0 +1,88 @@
+// Exact grasp-wrench-space computations, in two implementations:
+//  - fast (default): support-function methods that never build the whole hull.
+//    Force closure by Wolfe's minimum-norm-point algorithm (Wolfe 1976); epsilon by growing an
+//    inner polytope until its closest facet is a facet of the GWS (Zheng & Qian, "Improving grasp
+//    quality evaluation", IEEE T-RO 2013; the idea of GJK/EPA). L-infinity uses the support
+//    function of the Minkowski sum (sum over contacts of max(0, max_j <u, w_ij>)), never the k^m
+//    Minkowski points.
+//  - qhull (reference): Qhull's facets of conv(W), or of the enumerated Minkowski sum.
+// All functions take the dim x N wrench matrix (dim 3 or 6) in the GWS coordinates (torque
+// already scaled). A weighted norm ||w||_A is handled by the caller passing A^(1/2) W.
+#pragma once
+
+#include "graspsynth/quality/wrench.hpp"
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace graspsynth::quality {
+
+/// A numerical failure inside a GWS algorithm (Qhull error, no convergence): not bad input.
+class QualityError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Fast exact path
+// ---------------------------------------------------------------------------------------------
+
+/// True iff the origin is in the interior of conv(W) (rank dim and a strictly positive margin).
+bool forceClosureFast(const Eigen::Ref<const Eigen::MatrixXd>& W);
+
+/// Ferrari-Canny epsilon of conv(W) (L1 GWS): distance from the origin to the boundary, 0 when
+/// not force-closure.
+double epsilonL1Fast(const Eigen::Ref<const Eigen::MatrixXd>& W);
+
+/// Epsilon of the L-infinity GWS: sum over contacts of conv({0} U W_i).
+double epsilonLinfFast(const WrenchSet& set);
+
+/// Largest s >= 0 with s * u in conv(W); 0 when no such s (u need not be unit).
+double taskResistanceFast(const Eigen::Ref<const Eigen::MatrixXd>& W,
+                          const Eigen::Ref<const Eigen::VectorXd>& u);
+
+// ---------------------------------------------------------------------------------------------
+// Qhull reference path
+// ---------------------------------------------------------------------------------------------
+
+/// The facets of conv(points) as a_i . x <= b_i with |a_i| = 1, and the hull volume.
+/// flat = true when the points do not span the full dimension (then no facets, volume 0).
+struct HullFacets {
+  bool flat = false;
+  Eigen::MatrixXd normals;   ///< dim x F, unit outward normals
+  Eigen::VectorXd offsets;   ///< F, b_i (signed distance of the facet plane from the origin)
+  double volume = 0.0;
+};
+
+/// Runs Qhull on the columns of points (dim x N, dim 2..8). Throws QualityError when Qhull fails
+/// for a reason other than a flat input.
+HullFacets qhullFacets(const Eigen::Ref<const Eigen::MatrixXd>& points);
+
+/// The vertices of sum_i conv({0} U W_i) (the L-infinity GWS), by incremental Minkowski sums
+/// pruned to hull vertices after each contact. Throws std::invalid_argument when an
+/// intermediate point set would exceed max_points.
+Eigen::MatrixXd minkowskiLinfPoints(const WrenchSet& set, long max_points);
+
+bool forceClosureQhull(const Eigen::Ref<const Eigen::MatrixXd>& W);
+double epsilonL1Qhull(const Eigen::Ref<const Eigen::MatrixXd>& W);
+double epsilonLinfQhull(const WrenchSet& set, long max_points);
+double taskResistanceQhull(const Eigen::Ref<const Eigen::MatrixXd>& W,
+                           const Eigen::Ref<const Eigen::VectorXd>& u);
+/// Volume of conv(W) (0 when flat).
+double volumeL1(const Eigen::Ref<const Eigen::MatrixXd>& W);
+/// Volume of the L-infinity GWS (0 when flat).
+double volumeLinf(const WrenchSet& set, long max_points);
+
+// ---------------------------------------------------------------------------------------------
+// Approximations and spectral measures
+// ---------------------------------------------------------------------------------------------
+
+/// Sampled-direction epsilon: min over `samples` seeded uniform unit directions u of the support
+/// h(u) = max_j <u, w_j>; an upper bound of epsilon_l1 that converges to it. 0 when that min is
+/// <= 0 (then the grasp is certainly not force-closure).
+double epsilonSampled(const Eigen::Ref<const Eigen::MatrixXd>& W, int samples, unsigned long seed);
+
+}  // namespace graspsynth::quality

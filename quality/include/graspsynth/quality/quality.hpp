@@ -1,0 +1,72 @@
+// Grasp quality: every metric of a contact set, by one call.
+#pragma once
+
+#include "graspsynth/quality/gws.hpp"
+#include "graspsynth/quality/wrench.hpp"
+
+#include <Eigen/Core>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace graspsynth::quality {
+
+enum class Method { Fast, Qhull };
+const char* toString(Method method);
+
+/// Metric names, in output order.
+enum Metric : unsigned {
+  kForceClosure = 1u << 0,
+  kEpsilonL1 = 1u << 1,
+  kEpsilonLinf = 1u << 2,
+  kVolumeL1 = 1u << 3,
+  kVolumeLinf = 1u << 4,
+  kIsotropy = 1u << 5,
+  kSigmaMin = 1u << 6,
+  kDetGGt = 1u << 7,
+  kEpsilonSampled = 1u << 8,
+  kTaskResistance = 1u << 9,
+  kAllMetrics = (1u << 10) - 1,
+};
+/// "force_closure", "epsilon_l1", ... for one metric bit.
+const char* metricName(Metric metric);
+/// Parses "epsilon_l1,force_closure" (or "all"); throws std::invalid_argument naming the item.
+unsigned parseMetrics(const std::string& list);
+
+struct QualityOptions {
+  Method method = Method::Fast;
+  unsigned metrics = kAllMetrics;
+  /// Task wrench (force [N]; torque [N m] about the torque reference), dim entries. Needed for
+  /// task_resistance, which is skipped without it.
+  std::optional<Eigen::VectorXd> task_wrench;
+  /// Symmetric positive definite dim x dim matrix A: epsilons use ||w||_A = sqrt(w^T A w).
+  std::optional<Eigen::MatrixXd> wrench_metric;
+  int epsilon_samples = 1000;
+  unsigned long seed = 0;
+  /// Largest point set the Qhull / Minkowski enumeration may build.
+  long max_hull_points = 200000;
+};
+
+struct QualityResult {
+  unsigned computed = 0;  ///< bits of the metrics below that were computed
+  bool force_closure = false;
+  double epsilon_l1 = 0, epsilon_linf = 0, volume_l1 = 0, volume_linf = 0;
+  double isotropy = 0, sigma_min = 0, det_ggt = 0, epsilon_sampled = 0;
+  double task_resistance = 0;
+  int epsilon_samples = 0;
+  int wrench_count = 0;
+  std::vector<std::string> notes;  ///< metrics skipped by default and why
+};
+
+/// Validates options against the wrench set (throws std::invalid_argument naming the field).
+void validate(const QualityOptions& options, int dim);
+
+/// Computes the requested metrics of a wrench set.
+QualityResult evaluate(const WrenchSet& set, const QualityOptions& options);
+
+/// Convenience: primitive wrenches, then evaluate.
+QualityResult evaluate(const std::vector<Contact>& contacts, const WrenchOptions& wrench_options,
+                       const QualityOptions& options);
+
+}  // namespace graspsynth::quality

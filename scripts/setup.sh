@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs every Debian package graspsynth needs (idempotent) and builds it into build/.
+# Usage: bash scripts/setup.sh [--no-build]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+PACKAGES=(
+  cmake g++ ninja-build pkg-config
+  libeigen3-dev libqhull-dev nlohmann-json3-dev libcli11-dev
+  libfcl-dev libccd-dev libassimp-dev
+  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
+  liburdfdom-dev libtbb-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  echo "setup: installing ${missing[*]}" >&2
+  $SUDO apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q "${PACKAGES[@]}"
+fi
+
+[ "${1:-}" = "--no-build" ] && exit 0
+
+JOBS=$(nproc)
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j "$JOBS"

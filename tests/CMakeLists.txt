@@ -1,0 +1,15 @@
+include(GoogleTest)
+
+# graspsynth_add_test(NAME SOURCES... LIBS ...): one GoogleTest binary in build/bin.
+function(graspsynth_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main graspsynth_warnings)
+  target_compile_definitions(${name} PRIVATE
+    GRASPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GRASPSYNTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+graspsynth_add_test(test_wrench SOURCES test_wrench.cpp LIBS graspsynth::quality)
+graspsynth_add_test(test_gws SOURCES test_gws.cpp LIBS graspsynth::quality)
