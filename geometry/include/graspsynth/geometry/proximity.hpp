@@ -1,0 +1,129 @@
+// Proximity queries between one rigid object (a triangle mesh, built once) and hand-link shapes
+// placed at a pose in the object frame: collision, distance with nearest points, penetration
+// depth, and ray casts onto the object surface. FCL 0.7 + libccd stay inside src/proximity.cpp.
+//
+// All inputs and outputs are in the object frame, metres. The object is immutable after
+// construction; every query is const and safe to call from several threads at once.
+#pragma once
+
+#include "graspsynth/geometry/mesh.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <limits>
+#include <memory>
+#include <optional>
+
+namespace graspsynth::geometry {
+
+/// A collision shape in its own frame S (FCL conventions):
+///  - box: centred at the origin, edge lengths `size` along x, y, z;
+///  - sphere: centred at the origin;
+///  - capsule: axis z, centred, `length` of the cylindrical segment (total length + 2 radius);
+///  - cylinder: axis z, centred, total `length`;
+///  - convex: the convex hull of `points`;
+///  - mesh: a triangle mesh (BVH), e.g. a finger link's visual mesh.
+/// Copies are cheap (shared immutable geometry).
+class Shape {
+ public:
+  enum class Type { Box, Sphere, Capsule, Cylinder, Convex, Mesh };
+
+  static Shape box(const Eigen::Vector3d& size);
+  static Shape sphere(double radius);
+  static Shape capsule(double radius, double length);
+  static Shape cylinder(double radius, double length);
+  static Shape convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points);
+  static Shape mesh(const TriangleMesh& mesh);
+
+  Type type() const;
+  /// Radius of a sphere centred at the shape origin enclosing the shape (broad-phase culls).
+  double boundingRadius() const;
+
+  struct Impl;
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  explicit Shape(std::shared_ptr<const Impl> impl);
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// Bounding-volume type of the object's FCL BVH (see README for the measurements).
+enum class BvType { OBBRSS, RSS, OBB };
+
+struct ProximityOptions {
+  BvType collision_bv = BvType::OBBRSS;  ///< BVH used for collide/penetration
+  BvType distance_bv = BvType::OBBRSS;   ///< BVH used for distance (OBB not allowed: no distance)
+};
+
+/// Result of distance(): for separated shapes the exact distance and the nearest points; for
+/// intersecting shapes distance = -penetration depth (an estimate, see penetration()).
+struct DistanceResult {
+  double distance = 0.0;                                        ///< m, < 0 when colliding
+  Eigen::Vector3d p_object_on_object = Eigen::Vector3d::Zero();  ///< nearest point on the object
+  Eigen::Vector3d p_object_on_shape = Eigen::Vector3d::Zero();   ///< nearest point on the shape
+  bool colliding = false;
+};
+
+/// Result of penetration(): contact summary when the shape intersects the object.
+struct PenetrationResult {
+  bool colliding = false;
+  double depth = 0.0;        ///< largest penetration depth over the contacts, m (>= 0)
+  Eigen::Vector3d p_object_contact = Eigen::Vector3d::Zero();  ///< contact point of that contact
+  Eigen::Vector3d normal_object = Eigen::Vector3d::Zero();     ///< unit, from object into shape
+  int contacts = 0;          ///< number of contacts FCL reported (capped by max_contacts)
+};
+
+/// First hit of a ray on the object surface.
+struct RayHit {
+  double distance = 0.0;                                 ///< along the unit direction, m
+  Eigen::Vector3d p_object_hit = Eigen::Vector3d::Zero();
+  Eigen::Vector3d n_object_hit = Eigen::Vector3d::Zero();  ///< outward unit face normal
+  int triangle = -1;                                    ///< index into mesh().triangles
+  bool entering = true;  ///< ray direction opposes the outward normal (hits from outside)
+};
+
+/// One rigid object for proximity queries. Build once, query many times.
+class ObjectProximity {
+ public:
+  /// Builds the BVHs. Throws std::invalid_argument for a mesh without triangles or with
+  /// non-finite vertices.
+  explicit ObjectProximity(const TriangleMesh& mesh, const ProximityOptions& options = {});
+  ~ObjectProximity();
+  ObjectProximity(ObjectProximity&&) noexcept;
+  ObjectProximity& operator=(ObjectProximity&&) noexcept;
+  ObjectProximity(const ObjectProximity&) = delete;
+  ObjectProximity& operator=(const ObjectProximity&) = delete;
+
+  /// True when `shape` placed at X_object_shape intersects the object surface. Note: a shape
+  /// entirely inside a closed object does not touch the surface and is not reported.
+  bool collides(const Shape& shape, const Eigen::Isometry3d& X_object_shape) const;
+
+  /// Distance between the surface and the shape, with nearest points (object frame).
+  DistanceResult distance(const Shape& shape, const Eigen::Isometry3d& X_object_shape) const;
+
+  /// Collision with contacts and the largest penetration depth (max_contacts caps the work).
+  PenetrationResult penetration(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
+                                int max_contacts = 16) const;
+
+  /// First surface hit of the ray p_object_origin + s * direction_object, 0 <= s <= max_distance
+  /// (direction need not be unit; s is measured in metres along the unit direction). Hits from
+  /// both sides count; RayHit::entering tells which. std::nullopt when nothing is hit.
+  std::optional<RayHit> raycast(
+      const Eigen::Vector3d& p_object_origin, const Eigen::Vector3d& direction_object,
+      double max_distance = std::numeric_limits<double>::infinity()) const;
+
+  /// True when the point is inside the closed surface (ray parity along +x, then other axes to
+  /// break ties). Meaningful only for closed meshes.
+  bool contains(const Eigen::Vector3d& p_object) const;
+
+  const TriangleMesh& mesh() const;
+  /// Outward unit normal of each triangle (3 x T).
+  const Eigen::Matrix3Xd& faceNormals() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace graspsynth::geometry
