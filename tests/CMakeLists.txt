@@ -13,3 +13,4 @@ endfunction()
 
 graspsynth_add_test(test_wrench SOURCES test_wrench.cpp LIBS graspsynth::quality)
 graspsynth_add_test(test_gws SOURCES test_gws.cpp LIBS graspsynth::quality)
+graspsynth_add_test(test_qhull SOURCES test_qhull.cpp LIBS graspsynth::quality)
