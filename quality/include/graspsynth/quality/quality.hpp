@@ -46,7 +46,15 @@ struct QualityOptions {
   unsigned long seed = 0;
   /// Largest point set the Qhull / Minkowski enumeration may build.
   long max_hull_points = 200000;
+  /// When false (the default metric set), a metric whose reference computation would exceed
+  /// max_hull_points is skipped with a note; when true (metrics named explicitly), that is an
+  /// error (std::invalid_argument).
+  bool explicit_metrics = false;
 };
+
+/// Largest wrench count each method accepts (Qhull's cost grows about as N^2.8 in 6-D).
+constexpr int kMaxWrenchesFast = 100000;
+constexpr int kMaxWrenchesQhull = 400;
 
 struct QualityResult {
   unsigned computed = 0;  ///< bits of the metrics below that were computed

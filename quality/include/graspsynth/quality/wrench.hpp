@@ -38,6 +38,9 @@ struct Contact {
   double torsional_friction = 0.0;                    ///< soft contacts: max torsion / normal force [m]
 };
 
+/// Largest cone_edges accepted.
+constexpr int kMaxConeEdges = 256;
+
 struct WrenchOptions {
   int cone_edges = 8;
   EdgeNormalization edge_normalization = EdgeNormalization::UnitNormal;
@@ -51,6 +54,7 @@ struct WrenchSet {
   int dim = 6;                       ///< 6, or 3 for planar grasps
   Eigen::MatrixXd wrenches;          ///< dim x N, force rows first, scaled torque rows last
   std::vector<int> contact_begin;    ///< size m+1: contact i owns columns [begin[i], begin[i+1])
+  double torque_scale = 1.0;         ///< the scale applied to the torque rows
   int contactCount() const { return static_cast<int>(contact_begin.size()) - 1; }
   int size() const { return static_cast<int>(wrenches.cols()); }
 };

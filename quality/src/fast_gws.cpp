@@ -1,0 +1,476 @@
+// Fast exact GWS algorithms: an inner polytope grown by support queries (beneath-beyond updates
+// of a simplicial hull) until its facet nearest the origin (or hit by a ray) is a facet of the
+// GWS. Zheng & Qian, "Improving grasp quality evaluation", IEEE T-RO 2013; the EPA idea of
+// van den Bergen. Only facets near the origin are ever built, so the cost grows slowly with N.
+//
+// Correctness argument used throughout: the inner polytope P is the convex hull of support points
+// of the GWS K, so P is inside K. If a facet (n, b) of P satisfies h_K(n) <= b (+ tol), its plane
+// supports K. For the facet of P nearest the origin that gives dist(0, boundary K) = b.
+#include "graspsynth/quality/gws.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <unordered_set>
+#include <vector>
+
+namespace graspsynth::quality {
+namespace {
+
+// Relative tolerances, multiplied by the largest wrench norm.
+constexpr double kRankTol = 1e-10;     // affine rank detection
+constexpr double kFacetTol = 1e-11;    // visibility and "support reached the facet"
+constexpr double kClosureTol = 1e-10;  // origin must be this far inside to be force-closure
+
+// Raised when the incremental hull becomes topologically inconsistent (numerical trouble); the
+// public functions then fall back to the Qhull reference.
+struct Inconsistent {};
+
+template <int D>
+using Vec = Eigen::Matrix<double, D, 1>;
+
+// A support oracle returns h(u) = max over K of <u, x>, the maximiser and a key identifying it.
+template <int D>
+struct SupportPoint {
+  double h;
+  Vec<D> point;
+  std::uint64_t key;
+};
+
+// Support of conv(columns of W).
+template <int D>
+struct ConvSupport {
+  const Eigen::Matrix<double, D, Eigen::Dynamic>& W;
+  SupportPoint<D> operator()(const Vec<D>& u) const {
+    const Eigen::Index n = W.cols();
+    Eigen::Index best = 0;
+    double h = u.dot(W.col(0));
+    for (Eigen::Index j = 1; j < n; ++j) {
+      const double v = u.dot(W.col(j));
+      if (v > h) {
+        h = v;
+        best = j;
+      }
+    }
+    return {h, W.col(best), static_cast<std::uint64_t>(best)};
+  }
+};
+
+// Support of sum_i conv({0} U W_i): sum of per-contact maximisers (or 0).
+template <int D>
+struct MinkowskiSupport {
+  const Eigen::Matrix<double, D, Eigen::Dynamic>& W;
+  const std::vector<int>& begin;
+  SupportPoint<D> operator()(const Vec<D>& u) const {
+    SupportPoint<D> s{0.0, Vec<D>::Zero(), 1469598103934665603ull};
+    const int m = static_cast<int>(begin.size()) - 1;
+    for (int i = 0; i < m; ++i) {
+      int best = -1;
+      double h = 0.0;
+      for (int j = begin[i]; j < begin[i + 1]; ++j) {
+        const double v = u.dot(W.col(j));
+        if (v > h) {
+          h = v;
+          best = j;
+        }
+      }
+      if (best >= 0) {
+        s.h += h;
+        s.point += W.col(best);
+      }
+      s.key = (s.key ^ static_cast<std::uint64_t>(best + 1)) * 1099511628211ull;
+    }
+    return s;
+  }
+};
+
+template <int D>
+class InnerPolytope {
+ public:
+  struct Facet {
+    std::array<int, D> v;   // vertex indices
+    std::array<int, D> nb;  // nb[i]: the facet across the ridge opposite v[i]
+    Vec<D> n;               // unit outward normal
+    double b;               // offset: n . x = b on the facet
+    bool alive;
+  };
+
+  void reset(double scale) {
+    pts_.clear();
+    keys_.clear();
+    facets_.clear();
+    heap_.clear();
+    scale_ = scale;
+    eps_ = kFacetTol * scale;
+  }
+
+  // Builds the initial simplex from D+1 affinely independent candidate columns, chosen greedily
+  // to be large. Returns false when the candidates do not span D dimensions.
+  template <class Candidates>
+  bool initSimplex(const Candidates& C, const std::vector<std::uint64_t>& ckeys) {
+    const Eigen::Index n = C.cols();
+    if (n < D + 1) return false;
+    std::array<Eigen::Index, D + 1> chosen{};
+    // First: the candidate farthest from the candidates' mean.
+    const Vec<D> mean = C.rowwise().mean();
+    Eigen::Index best = 0;
+    (C.colwise() - mean).colwise().squaredNorm().maxCoeff(&best);
+    chosen[0] = best;
+    Eigen::Matrix<double, D, D> Q;  // orthonormal basis of the chosen affine hull directions
+    const double rank_tol = kRankTol * scale_;
+    for (int r = 0; r < D; ++r) {
+      double best_d = -1;
+      Vec<D> best_res = Vec<D>::Zero();
+      for (Eigen::Index j = 0; j < n; ++j) {
+        Vec<D> d = C.col(j) - C.col(chosen[0]);
+        for (int q = 0; q < r; ++q) d -= Q.col(q).dot(d) * Q.col(q);
+        const double dn = d.squaredNorm();
+        if (dn > best_d) {
+          best_d = dn;
+          best = j;
+          best_res = d;
+        }
+      }
+      if (!(std::sqrt(best_d) > rank_tol)) return false;
+      chosen[r + 1] = best;
+      Vec<D> q = best_res.normalized();
+      for (int p = 0; p < r; ++p) q -= Q.col(p).dot(q) * Q.col(p);  // re-orthogonalize
+      Q.col(r) = q.normalized();
+    }
+    for (int i = 0; i <= D; ++i) {
+      pts_.push_back(C.col(chosen[i]));
+      keys_.insert(ckeys[chosen[i]]);
+    }
+    interior_.setZero();
+    for (int i = 0; i <= D; ++i) interior_ += pts_[i];
+    interior_ /= (D + 1);
+    // Facet i omits vertex i; its neighbour across the ridge omitting vertex j is facet j.
+    for (int i = 0; i <= D; ++i) {
+      Facet f;
+      int s = 0;
+      for (int j = 0; j <= D; ++j) {
+        if (j == i) continue;
+        f.v[s] = j;
+        f.nb[s] = j;
+        ++s;
+      }
+      makeFacet(f);
+      facets_.push_back(f);
+      push(static_cast<int>(facets_.size()) - 1);
+    }
+    return true;
+  }
+
+  // Pops the live facet with the smallest offset.
+  int popMin() {
+    while (!heap_.empty()) {
+      std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+      const int f = heap_.back().second;
+      heap_.pop_back();
+      if (facets_[f].alive) return f;
+    }
+    throw Inconsistent{};
+  }
+  void pushBack(int f) { push(f); }
+
+  const Facet& facet(int f) const { return facets_[f]; }
+  int facetCount() const { return static_cast<int>(facets_.size()); }
+  bool hasKey(std::uint64_t key) const { return keys_.count(key) > 0; }
+  double eps() const { return eps_; }
+
+  // Adds point p, which the live facet `seen` sees strictly. Beneath-beyond update.
+  void addPoint(const Vec<D>& p, std::uint64_t key, int seen) {
+    const int pi = static_cast<int>(pts_.size());
+    pts_.push_back(p);
+    keys_.insert(key);
+    // Visible facets: flood from `seen`.
+    visible_.clear();
+    stack_.clear();
+    stack_.push_back(seen);
+    mark_.resize(facets_.size(), 0);
+    std::fill(mark_.begin(), mark_.end(), 0);
+    mark_[seen] = 1;
+    while (!stack_.empty()) {
+      const int f = stack_.back();
+      stack_.pop_back();
+      visible_.push_back(f);
+      for (int s = 0; s < D; ++s) {
+        const int g = facets_[f].nb[s];
+        if (mark_[g]) continue;
+        const Facet& fg = facets_[g];
+        if (fg.n.dot(p) - fg.b > eps_) {
+          mark_[g] = 1;
+          stack_.push_back(g);
+        } else {
+          mark_[g] = 2;  // seen, not visible
+        }
+      }
+    }
+    // New facets over the horizon ridges.
+    ridges_.clear();
+    const int first_new = static_cast<int>(facets_.size());
+    for (int f : visible_) {
+      for (int s = 0; s < D; ++s) {
+        const int g = facets_[f].nb[s];
+        if (mark_[g] == 1) continue;
+        Facet nf;
+        int t = 0;
+        for (int u = 0; u < D; ++u)
+          if (u != s) nf.v[t++] = facets_[f].v[u];
+        nf.v[D - 1] = pi;
+        nf.nb[D - 1] = g;
+        makeFacet(nf);
+        const int id = static_cast<int>(facets_.size());
+        // Point g's back-reference from f to the new facet.
+        bool found = false;
+        for (int u = 0; u < D; ++u) {
+          if (facets_[g].nb[u] == f) {
+            facets_[g].nb[u] = id;
+            found = true;
+            break;
+          }
+        }
+        if (!found) throw Inconsistent{};
+        facets_.push_back(nf);
+        for (int u = 0; u < D - 1; ++u) {
+          Ridge r;
+          r.facet = id;
+          r.slot = u;
+          int w = 0;
+          for (int z = 0; z < D - 1; ++z)
+            if (z != u) r.key[w++] = nf.v[z];
+          std::sort(r.key.begin(), r.key.begin() + (D - 2));
+          ridges_.push_back(r);
+        }
+      }
+    }
+    for (int f : visible_) facets_[f].alive = false;
+    // Link the new facets to each other: each ridge key appears exactly twice.
+    std::sort(ridges_.begin(), ridges_.end(),
+              [](const Ridge& a, const Ridge& b) { return a.key < b.key; });
+    if (ridges_.size() % 2 != 0) throw Inconsistent{};
+    for (std::size_t i = 0; i < ridges_.size(); i += 2) {
+      const Ridge& a = ridges_[i];
+      const Ridge& b = ridges_[i + 1];
+      if (a.key != b.key || (i + 2 < ridges_.size() && ridges_[i + 2].key == a.key))
+        throw Inconsistent{};
+      facets_[a.facet].nb[a.slot] = b.facet;
+      facets_[b.facet].nb[b.slot] = a.facet;
+    }
+    for (int id = first_new; id < static_cast<int>(facets_.size()); ++id) push(id);
+    if (facets_.size() > 2000000) throw Inconsistent{};
+  }
+
+ private:
+  struct Ridge {
+    std::array<int, (D > 2 ? D - 2 : 1)> key{};
+    int facet;
+    int slot;
+  };
+
+  void makeFacet(Facet& f) const {
+    Eigen::Matrix<double, D, D - 1> A;
+    const Vec<D>& v0 = pts_[f.v[0]];
+    for (int i = 1; i < D; ++i) A.col(i - 1) = pts_[f.v[i]] - v0;
+    Vec<D> n;
+    if constexpr (D == 3) {
+      n = A.col(0).cross(A.col(1));
+    } else {
+      Eigen::HouseholderQR<Eigen::Matrix<double, D, D - 1>> qr(A);
+      n = qr.householderQ() * Vec<D>::Unit(D - 1);
+    }
+    const double len = n.norm();
+    if (!(len > 0)) throw Inconsistent{};
+    n /= len;
+    double b = n.dot(v0);
+    if (n.dot(interior_) > b) {
+      n = -n;
+      b = -b;
+    }
+    f.n = n;
+    f.b = b;
+    f.alive = true;
+  }
+
+  void push(int f) {
+    heap_.emplace_back(facets_[f].b, f);
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+  }
+
+  std::vector<Vec<D>, Eigen::aligned_allocator<Vec<D>>> pts_;
+  std::unordered_set<std::uint64_t> keys_;
+  std::vector<Facet, Eigen::aligned_allocator<Facet>> facets_;
+  std::vector<std::pair<double, int>> heap_;
+  std::vector<int> visible_, stack_;
+  std::vector<char> mark_;
+  std::vector<Ridge> ridges_;
+  Vec<D> interior_ = Vec<D>::Zero();
+  double scale_ = 1.0;
+  double eps_ = 0.0;
+};
+
+template <int D>
+InnerPolytope<D>& workspace(double scale) {
+  thread_local InnerPolytope<D> poly;
+  poly.reset(scale);
+  return poly;
+}
+
+enum class Goal { ForceClosure, Epsilon };
+
+// Runs the inner-polytope growth. Returns epsilon (Goal::Epsilon) or, for Goal::ForceClosure,
+// a positive number when force-closure; 0 when the origin is not interior.
+template <int D, class Support, class Candidates>
+double growToOrigin(InnerPolytope<D>& poly, const Support& support, const Candidates& C,
+                    const std::vector<std::uint64_t>& ckeys, double scale, Goal goal) {
+  if (!poly.initSimplex(C, ckeys)) return 0.0;  // rank < D: flat GWS
+  const double closure_tol = kClosureTol * scale;
+  for (;;) {
+    const int f = poly.popMin();
+    const auto& F = poly.facet(f);
+    if (goal == Goal::ForceClosure && F.b > closure_tol) return F.b;  // origin inside P
+    const SupportPoint<D> s = support(F.n);
+    if (s.h - F.b <= poly.eps() || poly.hasKey(s.key)) {
+      // The facet's plane supports the GWS: F.b is the distance to the boundary (signed).
+      return F.b > closure_tol ? F.b : 0.0;
+    }
+    poly.addPoint(s.point, s.key, f);
+  }
+}
+
+template <int D>
+Eigen::Matrix<double, D, Eigen::Dynamic> fixedRows(const Eigen::Ref<const Eigen::MatrixXd>& W) {
+  return W;
+}
+
+double wrenchScale(const Eigen::Ref<const Eigen::MatrixXd>& W) {
+  const double s = W.colwise().norm().maxCoeff();
+  return s > 0 ? s : 1.0;
+}
+
+void checkDim(const Eigen::Ref<const Eigen::MatrixXd>& W) {
+  if (W.rows() != 3 && W.rows() != 6)
+    throw std::invalid_argument("wrench matrix: " + std::to_string(W.rows()) +
+                                " rows, expected 3 (planar) or 6");
+  if (W.cols() == 0) throw std::invalid_argument("wrench matrix: no wrenches");
+}
+
+template <int D>
+double convGoal(const Eigen::Ref<const Eigen::MatrixXd>& Wd, Goal goal) {
+  const Eigen::Matrix<double, D, Eigen::Dynamic> W = fixedRows<D>(Wd);
+  const double scale = wrenchScale(Wd);
+  std::vector<std::uint64_t> keys(W.cols());
+  for (std::size_t j = 0; j < keys.size(); ++j) keys[j] = j;
+  return growToOrigin<D>(workspace<D>(scale), ConvSupport<D>{W}, W, keys, scale, goal);
+}
+
+template <int D>
+double linfEpsilon(const WrenchSet& set) {
+  const Eigen::Matrix<double, D, Eigen::Dynamic> W = fixedRows<D>(set.wrenches);
+  const double scale = wrenchScale(set.wrenches);
+  // Candidates for the initial simplex: the origin and each single-contact wrench (all are
+  // points of the L-infinity GWS); keys as MinkowskiSupport would make them.
+  const int m = set.contactCount();
+  Eigen::Matrix<double, D, Eigen::Dynamic> C(D, W.cols() + 1);
+  std::vector<std::uint64_t> keys(W.cols() + 1);
+  auto keyOf = [&](int contact, int column) {
+    std::uint64_t k = 1469598103934665603ull;
+    for (int i = 0; i < m; ++i) k = (k ^ static_cast<std::uint64_t>(i == contact ? column + 1 : 0)) * 1099511628211ull;
+    return k;
+  };
+  C.col(0).setZero();
+  keys[0] = keyOf(-1, -1);
+  for (int i = 0; i < m; ++i)
+    for (int j = set.contact_begin[i]; j < set.contact_begin[i + 1]; ++j) {
+      C.col(j + 1) = W.col(j);
+      keys[j + 1] = keyOf(i, j);
+    }
+  return growToOrigin<D>(workspace<D>(scale), MinkowskiSupport<D>{W, set.contact_begin}, C, keys,
+                         scale, Goal::Epsilon);
+}
+
+// Largest s with s u in conv(W) for a force-closure W; negative when not force-closure.
+template <int D>
+double rayShoot(const Eigen::Ref<const Eigen::MatrixXd>& Wd, const Eigen::Ref<const Eigen::VectorXd>& ud) {
+  const Eigen::Matrix<double, D, Eigen::Dynamic> W = fixedRows<D>(Wd);
+  const Vec<D> u = ud;
+  const double scale = wrenchScale(Wd);
+  std::vector<std::uint64_t> keys(W.cols());
+  for (std::size_t j = 0; j < keys.size(); ++j) keys[j] = j;
+  InnerPolytope<D>& poly = workspace<D>(scale);
+  const ConvSupport<D> support{W};
+  if (growToOrigin<D>(poly, support, W, keys, scale, Goal::ForceClosure) <= 0) return -1.0;
+  for (;;) {
+    // The live facet the ray leaves P through.
+    int hit = -1;
+    double t_hit = 0;
+    for (int f = 0; f < poly.facetCount(); ++f) {
+      const auto& F = poly.facet(f);
+      if (!F.alive) continue;
+      const double c = F.n.dot(u);
+      if (c <= 0) continue;
+      const double t = F.b / c;
+      if (hit < 0 || t < t_hit) {
+        hit = f;
+        t_hit = t;
+      }
+    }
+    if (hit < 0) throw Inconsistent{};
+    const auto& F = poly.facet(hit);
+    const SupportPoint<D> s = support(F.n);
+    if (s.h - F.b <= poly.eps() || poly.hasKey(s.key)) return t_hit;
+    poly.addPoint(s.point, s.key, hit);
+  }
+}
+
+}  // namespace
+
+bool forceClosureFast(const Eigen::Ref<const Eigen::MatrixXd>& W) {
+  checkDim(W);
+  try {
+    return (W.rows() == 6 ? convGoal<6>(W, Goal::ForceClosure) : convGoal<3>(W, Goal::ForceClosure)) > 0;
+  } catch (const Inconsistent&) {
+    return forceClosureQhull(W);
+  }
+}
+
+double epsilonL1Fast(const Eigen::Ref<const Eigen::MatrixXd>& W) {
+  checkDim(W);
+  try {
+    return W.rows() == 6 ? convGoal<6>(W, Goal::Epsilon) : convGoal<3>(W, Goal::Epsilon);
+  } catch (const Inconsistent&) {
+    return epsilonL1Qhull(W);
+  }
+}
+
+double epsilonLinfFast(const WrenchSet& set) {
+  checkDim(set.wrenches);
+  try {
+    return set.dim == 6 ? linfEpsilon<6>(set) : linfEpsilon<3>(set);
+  } catch (const Inconsistent&) {
+    return epsilonLinfQhull(set, 200000);
+  }
+}
+
+double taskResistanceFast(const Eigen::Ref<const Eigen::MatrixXd>& W,
+                          const Eigen::Ref<const Eigen::VectorXd>& u) {
+  checkDim(W);
+  if (u.size() != W.rows())
+    throw std::invalid_argument("task wrench: " + std::to_string(u.size()) + " entries, expected " +
+                                std::to_string(W.rows()));
+  if (!u.allFinite() || !(u.norm() > 0))
+    throw std::invalid_argument("task wrench: expected a finite, non-zero wrench");
+  try {
+    const double s = W.rows() == 6 ? rayShoot<6>(W, u) : rayShoot<3>(W, u);
+    if (s >= 0) return s;
+  } catch (const Inconsistent&) {
+  }
+  // Not force-closure (the ray may still meet the GWS away from the origin) or numerical
+  // trouble: the reference handles every case.
+  return taskResistanceQhull(W, u);
+}
+
+}  // namespace graspsynth::quality
