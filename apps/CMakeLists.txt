@@ -2,7 +2,13 @@ set(GRASPSYNTH_APP_SOURCES
   main.cpp
   common.cpp
   quality_command.cpp
+  inspect_command.cpp
 )
 add_executable(graspsynth ${GRASPSYNTH_APP_SOURCES})
-target_link_libraries(graspsynth PRIVATE graspsynth::quality nlohmann_json::nlohmann_json
+target_link_libraries(graspsynth PRIVATE graspsynth::quality graspsynth::geometry
+  nlohmann_json::nlohmann_json
   CLI11::CLI11 graspsynth_warnings)
+
+# Writes the bundled meshes/ (see apps/make_meshes.cpp).
+add_executable(make_meshes make_meshes.cpp)
+target_link_libraries(make_meshes PRIVATE graspsynth::geometry graspsynth_warnings)

@@ -13,5 +13,6 @@ namespace graspsynth::apps {
 using Runner = std::function<int()>;
 
 void addQualityCommand(CLI::App& app, Runner& runner);
+void addInspectCommand(CLI::App& app, Runner& runner);
 
 }  // namespace graspsynth::apps

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   graspsynth::apps::Runner runner;
   graspsynth::apps::addQualityCommand(app, runner);
+  graspsynth::apps::addInspectCommand(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,2 +1,17 @@
 # geometry: meshes (assimp), mass properties, surface sampling, FCL proximity. Knows nothing of
-# grasps. Sources are added here as they land (issue 3).
+# grasps. assimp, Qhull and FCL stay private: no public header includes them.
+set(GEOMETRY_SOURCES
+  src/mesh.cpp
+  src/mesh_loader.cpp
+  src/mass_properties.cpp
+  src/sampling.cpp
+  src/primitives.cpp
+  src/triangle_bvh.cpp
+  src/proximity.cpp
+)
+add_library(geometry ${GEOMETRY_SOURCES})
+add_library(graspsynth::geometry ALIAS geometry)
+target_include_directories(geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(geometry
+  PUBLIC Eigen3::Eigen
+  PRIVATE assimp::assimp fcl Qhull::qhullcpp Qhull::qhull_r graspsynth_warnings)

@@ -27,6 +27,10 @@ struct MassProperties {
 /// properties"). No checks: an open mesh gives meaningless numbers.
 MassProperties integrateClosedMesh(const TriangleMesh& mesh);
 
+/// Closed parts count as overlapping when more than this fraction of their union lies inside two
+/// or more parts (estimated on a 24^3 lattice over the bounding box).
+inline constexpr double kOverlapTolerance = 0.01;
+
 /// Mass properties of the object a mesh describes:
 ///  - "mesh": the mesh is closed with one part, or several closed parts whose convex hulls do not
 ///    overlap (disjoint solids, e.g. a mug body and a separate handle), then integrateClosedMesh;

@@ -1,0 +1,298 @@
+// Proximity queries: FCL 0.7 (+ libccd) for collide/distance/penetration, the library's own
+// AABB tree (triangle_bvh) for rays. The only file that includes FCL.
+#include "graspsynth/geometry/proximity.hpp"
+
+#include "graspsynth/geometry/mass_properties.hpp"
+#include "triangle_bvh.hpp"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBB.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/math/bv/RSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace graspsynth::geometry {
+namespace {
+
+template <class BV>
+std::shared_ptr<fcl::BVHModel<BV>> buildModel(const TriangleMesh& mesh) {
+  std::vector<fcl::Vector3d> points(static_cast<std::size_t>(mesh.vertices.cols()));
+  for (Eigen::Index i = 0; i < mesh.vertices.cols(); ++i)
+    points[static_cast<std::size_t>(i)] = mesh.vertices.col(i);
+  std::vector<fcl::Triangle> tris(static_cast<std::size_t>(mesh.triangles.cols()));
+  for (Eigen::Index t = 0; t < mesh.triangles.cols(); ++t)
+    tris[static_cast<std::size_t>(t)] =
+        fcl::Triangle(static_cast<std::size_t>(mesh.triangles(0, t)),
+                      static_cast<std::size_t>(mesh.triangles(1, t)),
+                      static_cast<std::size_t>(mesh.triangles(2, t)));
+  auto model = std::make_shared<fcl::BVHModel<BV>>();
+  model->beginModel(static_cast<int>(tris.size()), static_cast<int>(points.size()));
+  model->addSubModel(points, tris);
+  model->endModel();
+  model->computeLocalAABB();
+  return model;
+}
+
+// One BVH of each bounding-volume type for the same triangles.
+struct BvhSet {
+  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> obbrss;
+  std::shared_ptr<fcl::BVHModel<fcl::RSSd>> rss;
+  std::shared_ptr<fcl::BVHModel<fcl::OBBd>> obb;
+
+  const fcl::CollisionGeometryd* get(BvType type) const {
+    switch (type) {
+      case BvType::OBBRSS: return obbrss.get();
+      case BvType::RSS: return rss.get();
+      case BvType::OBB: return obb.get();
+    }
+    return obbrss.get();
+  }
+};
+
+void validateMesh(const TriangleMesh& mesh, const char* what) {
+  if (mesh.triangles.cols() == 0)
+    throw std::invalid_argument(std::string(what) + ": mesh has no triangles");
+  if (!mesh.vertices.allFinite())
+    throw std::invalid_argument(std::string(what) + ": mesh has NaN or infinite vertices");
+  if (mesh.triangles.minCoeff() < 0 || mesh.triangles.maxCoeff() >= mesh.vertices.cols())
+    throw std::invalid_argument(std::string(what) + ": triangle index out of range");
+}
+
+void requirePositive(double value, const char* name) {
+  if (!std::isfinite(value) || !(value > 0))
+    throw std::invalid_argument(std::string(name) + ": expected a finite number > 0, got " +
+                                std::to_string(value));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Shape
+
+struct Shape::Impl {
+  Type type = Type::Sphere;
+  std::shared_ptr<fcl::CollisionGeometryd> primitive;  // all but Mesh
+  BvhSet mesh;                                         // Mesh only
+  double bounding_radius = 0.0;
+
+  const fcl::CollisionGeometryd* geometry(BvType bv) const {
+    return type == Type::Mesh ? mesh.get(bv) : primitive.get();
+  }
+};
+
+Shape::Shape(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+
+Shape Shape::box(const Eigen::Vector3d& size) {
+  requirePositive(size.minCoeff(), "box size");
+  auto impl = std::make_shared<Impl>();
+  impl->type = Type::Box;
+  impl->primitive = std::make_shared<fcl::Boxd>(size);
+  impl->bounding_radius = 0.5 * size.norm();
+  return Shape(impl);
+}
+
+Shape Shape::sphere(double radius) {
+  requirePositive(radius, "sphere radius");
+  auto impl = std::make_shared<Impl>();
+  impl->type = Type::Sphere;
+  impl->primitive = std::make_shared<fcl::Sphered>(radius);
+  impl->bounding_radius = radius;
+  return Shape(impl);
+}
+
+Shape Shape::capsule(double radius, double length) {
+  requirePositive(radius, "capsule radius");
+  if (!std::isfinite(length) || length < 0)
+    throw std::invalid_argument("capsule length: expected a finite number >= 0, got " +
+                                std::to_string(length));
+  auto impl = std::make_shared<Impl>();
+  impl->type = Type::Capsule;
+  impl->primitive = std::make_shared<fcl::Capsuled>(radius, length);
+  impl->bounding_radius = 0.5 * length + radius;
+  return Shape(impl);
+}
+
+Shape Shape::cylinder(double radius, double length) {
+  requirePositive(radius, "cylinder radius");
+  requirePositive(length, "cylinder length");
+  auto impl = std::make_shared<Impl>();
+  impl->type = Type::Cylinder;
+  impl->primitive = std::make_shared<fcl::Cylinderd>(radius, length);
+  impl->bounding_radius = std::hypot(radius, 0.5 * length);
+  return Shape(impl);
+}
+
+Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
+  if (!points.allFinite()) throw std::invalid_argument("convex shape: NaN or infinite point");
+  const TriangleMesh hull = convexHull(points);  // throws for flat or < 4 points
+  auto vertices = std::make_shared<std::vector<fcl::Vector3d>>();
+  for (Eigen::Index i = 0; i < hull.vertices.cols(); ++i) vertices->push_back(hull.vertices.col(i));
+  auto faces = std::make_shared<std::vector<int>>();
+  for (Eigen::Index t = 0; t < hull.triangles.cols(); ++t) {
+    faces->push_back(3);
+    for (int k = 0; k < 3; ++k) faces->push_back(hull.triangles(k, t));
+  }
+  auto impl = std::make_shared<Impl>();
+  impl->type = Type::Convex;
+  impl->primitive = std::make_shared<fcl::Convexd>(
+      vertices, static_cast<int>(hull.triangles.cols()), faces);
+  impl->bounding_radius = hull.vertices.colwise().norm().maxCoeff();
+  return Shape(impl);
+}
+
+Shape Shape::mesh(const TriangleMesh& mesh) {
+  validateMesh(mesh, "mesh shape");
+  auto impl = std::make_shared<Impl>();
+  impl->type = Type::Mesh;
+  impl->mesh.obbrss = buildModel<fcl::OBBRSSd>(mesh);
+  impl->mesh.rss = buildModel<fcl::RSSd>(mesh);
+  impl->mesh.obb = buildModel<fcl::OBBd>(mesh);
+  impl->bounding_radius = mesh.vertices.colwise().norm().maxCoeff();
+  return Shape(impl);
+}
+
+Shape::Type Shape::type() const { return impl_->type; }
+double Shape::boundingRadius() const { return impl_->bounding_radius; }
+
+// ---------------------------------------------------------------------------------------------
+// ObjectProximity
+
+struct ObjectProximity::Impl {
+  TriangleMesh mesh;
+  ProximityOptions options;
+  BvhSet models;
+  internal::TriangleBvh rays;
+
+  Impl(const TriangleMesh& m, const ProximityOptions& o) : mesh(m), options(o), rays(m) {}
+};
+
+ObjectProximity::ObjectProximity(const TriangleMesh& mesh, const ProximityOptions& options) {
+  validateMesh(mesh, "object");
+  if (options.distance_bv == BvType::OBB)
+    throw std::invalid_argument("distance_bv: OBB does not support distance queries in FCL; "
+                                "use OBBRSS or RSS");
+  impl_ = std::make_unique<Impl>(mesh, options);
+  for (BvType bv : {options.collision_bv, options.distance_bv}) {
+    switch (bv) {
+      case BvType::OBBRSS:
+        if (!impl_->models.obbrss) impl_->models.obbrss = buildModel<fcl::OBBRSSd>(mesh);
+        break;
+      case BvType::RSS:
+        if (!impl_->models.rss) impl_->models.rss = buildModel<fcl::RSSd>(mesh);
+        break;
+      case BvType::OBB:
+        if (!impl_->models.obb) impl_->models.obb = buildModel<fcl::OBBd>(mesh);
+        break;
+    }
+  }
+}
+
+ObjectProximity::~ObjectProximity() = default;
+ObjectProximity::ObjectProximity(ObjectProximity&&) noexcept = default;
+ObjectProximity& ObjectProximity::operator=(ObjectProximity&&) noexcept = default;
+
+const TriangleMesh& ObjectProximity::mesh() const { return impl_->mesh; }
+const Eigen::Matrix3Xd& ObjectProximity::faceNormals() const { return impl_->rays.faceNormals(); }
+
+bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_object_shape) const {
+  const BvType bv = impl_->options.collision_bv;
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  fcl::collide(impl_->models.get(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
+               X_object_shape, request, result);
+  return result.isCollision();
+}
+
+PenetrationResult ObjectProximity::penetration(const Shape& shape,
+                                               const Eigen::Isometry3d& X_object_shape,
+                                               int max_contacts) const {
+  const BvType bv = impl_->options.collision_bv;
+  fcl::CollisionRequestd request(static_cast<std::size_t>(std::max(1, max_contacts)), true);
+  fcl::CollisionResultd result;
+  fcl::collide(impl_->models.get(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
+               X_object_shape, request, result);
+  PenetrationResult out;
+  out.colliding = result.isCollision();
+  out.contacts = static_cast<int>(result.numContacts());
+  for (std::size_t i = 0; i < result.numContacts(); ++i) {
+    const fcl::Contactd& c = result.getContact(i);
+    if (i == 0 || c.penetration_depth > out.depth) {
+      out.depth = std::max(0.0, c.penetration_depth);
+      out.p_object_contact = c.pos;
+      const double n = c.normal.norm();
+      out.normal_object = n > 0 ? Eigen::Vector3d(c.normal / n) : Eigen::Vector3d::Zero();
+    }
+  }
+  return out;
+}
+
+DistanceResult ObjectProximity::distance(const Shape& shape,
+                                         const Eigen::Isometry3d& X_object_shape) const {
+  const BvType bv = impl_->options.distance_bv;
+  fcl::DistanceRequestd request(true);
+  fcl::DistanceResultd result;
+  fcl::distance(impl_->models.get(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
+                X_object_shape, request, result);
+  DistanceResult out;
+  if (result.min_distance > 0.0) {
+    out.distance = result.min_distance;
+    out.p_object_on_object = result.nearest_points[0];
+    out.p_object_on_shape = result.nearest_points[1];
+    return out;
+  }
+  // Touching or intersecting: FCL's BVH distance is not signed; use the contact depth.
+  const PenetrationResult pen = penetration(shape, X_object_shape);
+  out.colliding = true;
+  out.distance = -pen.depth;
+  out.p_object_on_object = pen.colliding ? pen.p_object_contact : result.nearest_points[0];
+  out.p_object_on_shape = pen.colliding ? pen.p_object_contact : result.nearest_points[1];
+  return out;
+}
+
+std::optional<RayHit> ObjectProximity::raycast(const Eigen::Vector3d& p_object_origin,
+                                               const Eigen::Vector3d& direction_object,
+                                               double max_distance) const {
+  const double len = direction_object.norm();
+  if (!(len > 0.0) || !std::isfinite(len) || !p_object_origin.allFinite() ||
+      std::isnan(max_distance) || max_distance < 0)
+    return std::nullopt;
+  const Eigen::Vector3d d = direction_object / len;
+  const auto hit = impl_->rays.first(p_object_origin, d, max_distance);
+  if (!hit) return std::nullopt;
+  RayHit out;
+  out.distance = hit->t;
+  out.p_object_hit = p_object_origin + hit->t * d;
+  out.n_object_hit = impl_->rays.faceNormals().col(hit->triangle);
+  out.triangle = hit->triangle;
+  out.entering = hit->dot < 0.0;
+  return out;
+}
+
+bool ObjectProximity::contains(const Eigen::Vector3d& p_object) const {
+  // Majority of three parity votes along skew directions (a ray through an edge or vertex can
+  // miscount; three independent rays rarely all do).
+  static const Eigen::Vector3d kDirs[3] = {Eigen::Vector3d(0.5377, 0.7131, 0.4497).normalized(),
+                                           Eigen::Vector3d(-0.6211, 0.2463, 0.7442).normalized(),
+                                           Eigen::Vector3d(0.3119, -0.8627, -0.3981).normalized()};
+  int votes = 0;
+  for (const auto& d : kDirs) {
+    int crossings = 0;
+    impl_->rays.all(p_object, d, std::numeric_limits<double>::infinity(),
+                    [&](const internal::TriangleBvh::Hit&) { ++crossings; });
+    votes += crossings % 2;
+  }
+  return votes >= 2;
+}
+
+}  // namespace graspsynth::geometry
