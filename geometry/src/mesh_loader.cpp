@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <stdexcept>
@@ -49,6 +50,8 @@ TriangleMesh loadMesh(const std::string& path, const LoadOptions& options,
     throw std::invalid_argument("scale: expected a finite number > 0, got " +
                                 std::to_string(options.scale));
   {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) fail(path, "cannot open file (is a directory)");
     std::ifstream probe(path, std::ios::binary | std::ios::ate);
     if (!probe) fail(path, std::string("cannot open file (") + std::strerror(errno) + ")");
     const auto size = probe.tellg();
@@ -71,6 +74,11 @@ TriangleMesh loadMesh(const std::string& path, const LoadOptions& options,
   if (!scene) {
     std::string why = importer.GetErrorString();
     if (why.empty()) why = "unknown error";
+    // SortByPType removed every point/line mesh: the file has no surface.
+    if (why.find("No meshes remaining") != std::string::npos ||
+        why.find("contains no faces") != std::string::npos)
+      fail(path, "no triangles (points or lines only)");
+    if (why.find("mNumMeshes is 0") != std::string::npos) fail(path, "no meshes in file");
     fail(path, "cannot read mesh (" + why + ")");
   }
   if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail(path, "incomplete scene (truncated file?)");
