@@ -19,11 +19,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace graspsynth::geometry {
 namespace {
+
+// Distances at or below this (m) count as contact and go to the penetration query.
+constexpr double kContactDistance = 1e-12;
 
 template <class BV>
 std::shared_ptr<fcl::BVHModel<BV>> buildModel(const TriangleMesh& mesh) {
@@ -85,6 +89,24 @@ struct Shape::Impl {
   std::shared_ptr<fcl::CollisionGeometryd> primitive;  // all but Mesh
   BvhSet mesh;                                         // Mesh only
   double bounding_radius = 0.0;
+  // Parameters of the support function (shape frame).
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();  // Box
+  double radius = 0.0;                                     // Sphere, Capsule, Cylinder
+  double half_length = 0.0;                                // Capsule, Cylinder
+  Eigen::Matrix3Xd points;                                 // Convex (hull vertices), Mesh
+
+  // max over the shape of d . x, shape frame.
+  double support(const Eigen::Vector3d& d) const {
+    switch (type) {
+      case Type::Box: return d.cwiseAbs().dot(half_extents);
+      case Type::Sphere: return radius * d.norm();
+      case Type::Capsule: return radius * d.norm() + half_length * std::abs(d.z());
+      case Type::Cylinder: return radius * std::hypot(d.x(), d.y()) + half_length * std::abs(d.z());
+      case Type::Convex:
+      case Type::Mesh: return (d.transpose() * points).maxCoeff();
+    }
+    return 0.0;
+  }
 
   const fcl::CollisionGeometryd* geometry(BvType bv) const {
     return type == Type::Mesh ? mesh.get(bv) : primitive.get();
@@ -98,6 +120,7 @@ Shape Shape::box(const Eigen::Vector3d& size) {
   auto impl = std::make_shared<Impl>();
   impl->type = Type::Box;
   impl->primitive = std::make_shared<fcl::Boxd>(size);
+  impl->half_extents = 0.5 * size;
   impl->bounding_radius = 0.5 * size.norm();
   return Shape(impl);
 }
@@ -107,6 +130,7 @@ Shape Shape::sphere(double radius) {
   auto impl = std::make_shared<Impl>();
   impl->type = Type::Sphere;
   impl->primitive = std::make_shared<fcl::Sphered>(radius);
+  impl->radius = radius;
   impl->bounding_radius = radius;
   return Shape(impl);
 }
@@ -119,6 +143,8 @@ Shape Shape::capsule(double radius, double length) {
   auto impl = std::make_shared<Impl>();
   impl->type = Type::Capsule;
   impl->primitive = std::make_shared<fcl::Capsuled>(radius, length);
+  impl->radius = radius;
+  impl->half_length = 0.5 * length;
   impl->bounding_radius = 0.5 * length + radius;
   return Shape(impl);
 }
@@ -129,6 +155,8 @@ Shape Shape::cylinder(double radius, double length) {
   auto impl = std::make_shared<Impl>();
   impl->type = Type::Cylinder;
   impl->primitive = std::make_shared<fcl::Cylinderd>(radius, length);
+  impl->radius = radius;
+  impl->half_length = 0.5 * length;
   impl->bounding_radius = std::hypot(radius, 0.5 * length);
   return Shape(impl);
 }
@@ -148,6 +176,7 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
   impl->primitive = std::make_shared<fcl::Convexd>(
       vertices, static_cast<int>(hull.triangles.cols()), faces);
   impl->bounding_radius = hull.vertices.colwise().norm().maxCoeff();
+  impl->points = hull.vertices;
   return Shape(impl);
 }
 
@@ -159,6 +188,7 @@ Shape Shape::mesh(const TriangleMesh& mesh) {
   impl->mesh.rss = buildModel<fcl::RSSd>(mesh);
   impl->mesh.obb = buildModel<fcl::OBBd>(mesh);
   impl->bounding_radius = mesh.vertices.colwise().norm().maxCoeff();
+  impl->points = mesh.vertices;
   return Shape(impl);
 }
 
@@ -214,6 +244,11 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
   return result.isCollision();
 }
 
+// FCL 0.7 finds the contact triangles but reports penetration depth 0 for mesh-vs-shape pairs.
+// The depth is computed here instead: for each contact triangle (plane n . x = n . a, n the
+// outward face normal), how far the shape reaches past that plane, n . a + h_shape(-n) with h the
+// support function; the largest over the contacts. This is exact for a face contact and an upper
+// bound near edges and corners (where the shape could also escape sideways).
 PenetrationResult ObjectProximity::penetration(const Shape& shape,
                                                const Eigen::Isometry3d& X_object_shape,
                                                int max_contacts) const {
@@ -225,13 +260,23 @@ PenetrationResult ObjectProximity::penetration(const Shape& shape,
   PenetrationResult out;
   out.colliding = result.isCollision();
   out.contacts = static_cast<int>(result.numContacts());
+  const Eigen::Matrix3Xd& normals = impl_->rays.faceNormals();
+  const Eigen::Matrix3d R_shape_object = X_object_shape.linear().transpose();
+  double best = -std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < result.numContacts(); ++i) {
     const fcl::Contactd& c = result.getContact(i);
-    if (i == 0 || c.penetration_depth > out.depth) {
-      out.depth = std::max(0.0, c.penetration_depth);
+    if (c.b1 < 0 || c.b1 >= impl_->mesh.triangles.cols()) continue;
+    const Eigen::Vector3d n = normals.col(c.b1);
+    const Eigen::Vector3d a = impl_->mesh.vertices.col(impl_->mesh.triangles(0, c.b1));
+    // min over the shape of n . x = n . p_shape - h(-n), in the object frame.
+    const double lowest =
+        n.dot(X_object_shape.translation()) - shape.impl().support(R_shape_object * -n);
+    const double depth = n.dot(a) - lowest;
+    if (depth > best) {
+      best = depth;
+      out.depth = std::max(0.0, depth);
       out.p_object_contact = c.pos;
-      const double n = c.normal.norm();
-      out.normal_object = n > 0 ? Eigen::Vector3d(c.normal / n) : Eigen::Vector3d::Zero();
+      out.normal_object = n;
     }
   }
   return out;
@@ -245,10 +290,17 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
   fcl::distance(impl_->models.get(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
                 X_object_shape, request, result);
   DistanceResult out;
-  if (result.min_distance > 0.0) {
+  // FCL 0.7 reports ~0 (sometimes a denormal) when the shapes touch or intersect.
+  if (result.min_distance > kContactDistance) {
     out.distance = result.min_distance;
     out.p_object_on_object = result.nearest_points[0];
-    out.p_object_on_shape = result.nearest_points[1];
+    // FCL 0.7 returns the shape's nearest point in the shape frame for BVH-vs-primitive pairs
+    // and in the object frame for BVH-vs-BVH: take whichever is consistent with the distance.
+    const Eigen::Vector3d local = X_object_shape * result.nearest_points[1];
+    const Eigen::Vector3d world = result.nearest_points[1];
+    const double err_local = std::abs((local - out.p_object_on_object).norm() - out.distance);
+    const double err_world = std::abs((world - out.p_object_on_object).norm() - out.distance);
+    out.p_object_on_shape = err_local <= err_world ? local : world;
     return out;
   }
   // Touching or intersecting: FCL's BVH distance is not signed; use the contact depth.

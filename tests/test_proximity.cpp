@@ -1,0 +1,257 @@
+// Tests of ObjectProximity: closed-form distances, collision, penetration and ray casts, and a
+// cross-check of the BVH ray cast against a brute-force loop over all triangles.
+#include "graspsynth/geometry/mesh.hpp"
+#include "graspsynth/geometry/primitives.hpp"
+#include "graspsynth/geometry/proximity.hpp"
+#include "graspsynth/geometry/sampling.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace g = graspsynth::geometry;
+
+namespace {
+
+Eigen::Isometry3d at(const Eigen::Vector3d& p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  return X;
+}
+
+Eigen::Isometry3d randomRotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  q.normalize();
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = q.toRotationMatrix();
+  return X;
+}
+
+// Brute-force first hit (Moeller-Trumbore over every triangle).
+double bruteForceRay(const g::TriangleMesh& m, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  double best = std::numeric_limits<double>::infinity();
+  for (Eigen::Index t = 0; t < m.triangles.cols(); ++t) {
+    const Eigen::Vector3d a = m.vertices.col(m.triangles(0, t));
+    const Eigen::Vector3d e1 = m.vertices.col(m.triangles(1, t)) - a;
+    const Eigen::Vector3d e2 = m.vertices.col(m.triangles(2, t)) - a;
+    const Eigen::Vector3d p = d.cross(e2);
+    const double det = e1.dot(p);
+    if (det == 0) continue;
+    const Eigen::Vector3d s = o - a;
+    const double u = s.dot(p) / det;
+    const Eigen::Vector3d q = s.cross(e1);
+    const double v = d.dot(q) / det;
+    const double tt = e2.dot(q) / det;
+    if (u >= 0 && v >= 0 && u + v <= 1 && tt >= 0) best = std::min(best, tt);
+  }
+  return best;
+}
+
+class ProximityBV : public ::testing::TestWithParam<g::BvType> {};
+
+}  // namespace
+
+// Unit cube object, sphere of radius 0.1 moved along +x: distance = x - 0.5 - 0.1.
+TEST_P(ProximityBV, SphereVsCubeDistance) {
+  g::ProximityOptions options;
+  options.collision_bv = GetParam();
+  options.distance_bv = GetParam() == g::BvType::OBB ? g::BvType::OBBRSS : GetParam();
+  const g::ObjectProximity object(g::makeBox({1, 1, 1}), options);
+  const g::Shape sphere = g::Shape::sphere(0.1);
+  for (double x : {0.65, 0.8, 1.5, 3.0}) {
+    const Eigen::Vector3d c(x, 0.1, -0.2);
+    const g::DistanceResult d = object.distance(sphere, at(c));
+    EXPECT_FALSE(d.colliding);
+    EXPECT_NEAR(d.distance, x - 0.6, 1e-6) << x;
+    EXPECT_TRUE(d.p_object_on_object.isApprox(Eigen::Vector3d(0.5, 0.1, -0.2), 1e-5))
+        << d.p_object_on_object.transpose();
+    EXPECT_TRUE(d.p_object_on_shape.isApprox(Eigen::Vector3d(x - 0.1, 0.1, -0.2), 1e-5))
+        << d.p_object_on_shape.transpose();
+    EXPECT_FALSE(object.collides(sphere, at(c)));
+  }
+  // Diagonal: nearest point is the corner.
+  const Eigen::Vector3d c = Eigen::Vector3d::Constant(1.0);
+  EXPECT_NEAR(object.distance(sphere, at(c)).distance, std::sqrt(3.0) * 0.5 - 0.1, 1e-6);
+}
+
+TEST_P(ProximityBV, CollisionAndPenetration) {
+  g::ProximityOptions options;
+  options.collision_bv = GetParam();
+  const g::ObjectProximity object(g::makeBox({1, 1, 1}), options);
+  const g::Shape sphere = g::Shape::sphere(0.1);
+  const Eigen::Isometry3d X = at({0.55, 0, 0});  // 5 cm deep into the x+ face
+  EXPECT_TRUE(object.collides(sphere, X));
+  const g::PenetrationResult pen = object.penetration(sphere, X);
+  EXPECT_TRUE(pen.colliding);
+  EXPECT_GE(pen.contacts, 1);
+  EXPECT_NEAR(pen.depth, 0.05, 1e-6);
+  EXPECT_NEAR(std::abs(pen.normal_object.x()), 1.0, 1e-6);
+  const g::DistanceResult d = object.distance(sphere, X);
+  EXPECT_TRUE(d.colliding);
+  EXPECT_NEAR(d.distance, -0.05, 1e-6);
+  const g::PenetrationResult none = object.penetration(sphere, at({0.7, 0, 0}));
+  EXPECT_FALSE(none.colliding);
+  EXPECT_EQ(none.contacts, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBV, ProximityBV,
+                         ::testing::Values(g::BvType::OBBRSS, g::BvType::RSS, g::BvType::OBB));
+
+// Box, capsule, cylinder, convex and mesh hand links at known distances from a unit cube.
+TEST(Proximity, ShapeTypesClosedForm) {
+  const g::ObjectProximity object(g::makeBox({1, 1, 1}));
+  struct Case {
+    g::Shape shape;
+    double half_extent_x;  // along object x, shape placed at x = 0.5 + half + gap
+  };
+  Eigen::Matrix3Xd tetra(3, 4);
+  tetra << -0.1, 0.1, 0, 0, 0, 0, 0.1, 0, 0, 0, 0, 0.1;  // x extent [-0.1, 0.1]
+  const std::vector<Case> cases = {{g::Shape::box({0.2, 0.3, 0.4}), 0.1},
+                                   {g::Shape::capsule(0.05, 0.3), 0.05},
+                                   {g::Shape::cylinder(0.05, 0.3), 0.05},
+                                   {g::Shape::convex(tetra), 0.1},
+                                   {g::Shape::mesh(g::makeBox({0.2, 0.2, 0.2})), 0.1}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(static_cast<int>(c.shape.type()));
+    for (double gap : {0.02, 0.3}) {
+      const Eigen::Isometry3d X = at({0.5 + c.half_extent_x + gap, 0, 0});
+      EXPECT_FALSE(object.collides(c.shape, X));
+      EXPECT_NEAR(object.distance(c.shape, X).distance, gap, 1e-5);
+    }
+    const Eigen::Isometry3d X = at({0.5 + c.half_extent_x - 0.02, 0, 0});
+    EXPECT_TRUE(object.collides(c.shape, X));
+    EXPECT_TRUE(object.penetration(c.shape, X).colliding);
+    EXPECT_LT(object.distance(c.shape, X).distance, 0.0);
+    EXPECT_GE(c.shape.boundingRadius(), c.half_extent_x);
+  }
+}
+
+TEST(Proximity, RayHitsCubeFaces) {
+  const g::ObjectProximity object(g::makeBox({1, 1, 1}));
+  auto hit = object.raycast({-2, 0.1, 0.2}, {1, 0, 0});
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->distance, 1.5, 1e-12);
+  EXPECT_TRUE(hit->p_object_hit.isApprox(Eigen::Vector3d(-0.5, 0.1, 0.2), 1e-12));
+  EXPECT_TRUE(hit->n_object_hit.isApprox(Eigen::Vector3d(-1, 0, 0), 1e-12));
+  EXPECT_TRUE(hit->entering);
+  // Unnormalised direction: distance still in metres.
+  hit = object.raycast({0, 0, 3}, {0, 0, -10});
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->distance, 2.5, 1e-12);
+  EXPECT_TRUE(hit->n_object_hit.isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
+  // From inside: the exit face, not entering.
+  hit = object.raycast({0, 0, 0}, {0, 1, 0});
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->distance, 0.5, 1e-12);
+  EXPECT_FALSE(hit->entering);
+  EXPECT_TRUE(hit->n_object_hit.isApprox(Eigen::Vector3d(0, 1, 0), 1e-12));
+  // Misses, too short, zero direction.
+  EXPECT_FALSE(object.raycast({-2, 0.6, 0}, {1, 0, 0}));
+  EXPECT_FALSE(object.raycast({-2, 0, 0}, {1, 0, 0}, 1.4));
+  EXPECT_TRUE(object.raycast({-2, 0, 0}, {1, 0, 0}, 1.5));
+  EXPECT_FALSE(object.raycast({-2, 0, 0}, {0, 0, 0}));
+  EXPECT_FALSE(object.raycast({-2, 0, 0}, {-1, 0, 0}));
+  // Through an edge and a vertex of the tessellation: still a hit.
+  EXPECT_TRUE(object.raycast({-2, 0, 0}, {1, 0, 0}));
+  EXPECT_TRUE(object.raycast({-2, 0.5, 0.5}, {1, 0, 0}));
+}
+
+TEST(Proximity, RayMatchesBruteForce) {
+  const g::TriangleMesh mug = g::makeMug();
+  const g::ObjectProximity object(mug);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d o = Eigen::Vector3d(0, 0, 0.045) + 0.08 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const Eigen::Vector3d d = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    const double expected = bruteForceRay(mug, o, d);
+    const auto hit = object.raycast(o, d);
+    ASSERT_EQ(hit.has_value(), std::isfinite(expected)) << i;
+    if (hit) {
+      ++hits;
+      ASSERT_NEAR(hit->distance, expected, 1e-12) << i;
+      ASSERT_NEAR(hit->n_object_hit.norm(), 1.0, 1e-12);
+      ASSERT_EQ(hit->entering, hit->n_object_hit.dot(d) < 0);
+    }
+  }
+  EXPECT_GT(hits, 100);
+}
+
+// Rays shot inward along -normal from points just outside the surface come back to the sample
+// with its outward normal, for every bundled shape (the finger-closing use).
+TEST(Proximity, InwardRaysFromSamplesReturnOutwardNormals) {
+  for (const g::TriangleMesh& m : {g::makeBottle(), g::makeSphere(0.035, 3), g::makeMug()}) {
+    const g::ObjectProximity object(m);
+    g::SamplingOptions options;
+    options.count = 500;
+    const g::SurfaceSamples s = g::sampleSurface(m, options);
+    for (int i = 0; i < s.points.cols(); ++i) {
+      const Eigen::Vector3d start = s.points.col(i) + 1e-3 * s.normals.col(i);
+      const auto hit = object.raycast(start, -s.normals.col(i));
+      ASSERT_TRUE(hit);
+      EXPECT_TRUE(hit->entering);
+      EXPECT_NEAR(hit->distance, 1e-3, 1e-9);
+      EXPECT_TRUE(hit->n_object_hit.isApprox(s.normals.col(i), 1e-9));
+    }
+  }
+}
+
+TEST(Proximity, InvariantUnderRotationOfTheObjectFrame) {
+  std::mt19937_64 rng(9);
+  const g::TriangleMesh bottle = g::makeBottle();
+  const g::ObjectProximity ref(bottle);
+  const g::Shape capsule = g::Shape::capsule(0.01, 0.04);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::Isometry3d R = randomRotation(rng);
+    const g::ObjectProximity rotated(g::transformed(bottle, R));
+    const Eigen::Isometry3d X = at({0.06, 0.01, 0.1}) * randomRotation(rng);
+    const g::DistanceResult a = ref.distance(capsule, X);
+    const g::DistanceResult b = rotated.distance(capsule, R * X);
+    EXPECT_NEAR(a.distance, b.distance, 1e-5);  // libccd's GJK tolerance is 1e-6 relative
+    for (const g::DistanceResult& r : {a, b})
+      EXPECT_NEAR((r.p_object_on_shape - r.p_object_on_object).norm(), r.distance, 1e-6);
+    // A ray that crosses no tessellation edge (y off the vertex columns of the bottle).
+    const Eigen::Vector3d o(0.2, 0.0037, 0.1013), d(-1, 0, 0);
+    const auto ha = ref.raycast(o, d);
+    const auto hb = rotated.raycast(R * o, R.linear() * d);
+    ASSERT_TRUE(ha && hb);
+    EXPECT_NEAR(ha->distance, hb->distance, 1e-9);
+    EXPECT_TRUE((R.linear() * ha->n_object_hit).isApprox(hb->n_object_hit, 1e-9));
+  }
+}
+
+TEST(Proximity, Contains) {
+  const g::ObjectProximity mug(g::makeMug());
+  EXPECT_TRUE(mug.contains({0.033, 0, 0.05}));   // in the wall
+  EXPECT_FALSE(mug.contains({0, 0, 0.05}));      // in the cup's hollow
+  EXPECT_TRUE(mug.contains({0, 0, 0.003}));      // in the bottom
+  EXPECT_FALSE(mug.contains({0.2, 0, 0.05}));
+  EXPECT_TRUE(mug.contains({0.035 + 0.01 + 0.0225, 0, 0.0475}));  // in the handle tube
+}
+
+TEST(Proximity, BadInput) {
+  auto expectThrow = [](auto f, const std::string& text) {
+    try {
+      f();
+      ADD_FAILURE() << "no throw, expected " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  expectThrow([] { g::ObjectProximity o{g::TriangleMesh{}}; }, "object: mesh has no triangles");
+  g::TriangleMesh bad = g::makeBox({1, 1, 1});
+  bad.vertices(0, 0) = std::nan("");
+  expectThrow([&] { g::ObjectProximity o{bad}; }, "NaN or infinite");
+  expectThrow([] { g::Shape::sphere(-1); }, "sphere radius: expected a finite number > 0");
+  expectThrow([] { g::Shape::box({1, 0, 1}); }, "box size");
+  expectThrow([] { g::Shape::capsule(0.1, -1); }, "capsule length");
+  expectThrow([] { g::Shape::cylinder(0.1, INFINITY); }, "cylinder length");
+  g::ProximityOptions options;
+  options.distance_bv = g::BvType::OBB;
+  expectThrow([&] { g::ObjectProximity o(g::makeBox({1, 1, 1}), options); },
+              "distance_bv: OBB does not support distance");
+}
