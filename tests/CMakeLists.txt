@@ -16,3 +16,6 @@ graspsynth_add_test(test_gws SOURCES test_gws.cpp LIBS graspsynth::quality)
 graspsynth_add_test(test_qhull SOURCES test_qhull.cpp LIBS graspsynth::quality)
 graspsynth_add_test(test_geometry SOURCES test_geometry.cpp LIBS graspsynth::geometry)
 graspsynth_add_test(test_proximity SOURCES test_proximity.cpp LIBS graspsynth::geometry)
+graspsynth_add_test(test_inspect_cli SOURCES test_inspect_cli.cpp
+  LIBS graspsynth::geometry nlohmann_json::nlohmann_json)
+add_dependencies(test_inspect_cli graspsynth)
