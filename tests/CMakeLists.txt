@@ -19,3 +19,6 @@ graspsynth_add_test(test_proximity SOURCES test_proximity.cpp LIBS graspsynth::g
 graspsynth_add_test(test_inspect_cli SOURCES test_inspect_cli.cpp
   LIBS graspsynth::geometry nlohmann_json::nlohmann_json)
 add_dependencies(test_inspect_cli graspsynth)
+graspsynth_add_test(test_cli_quality SOURCES test_cli_quality.cpp
+  LIBS graspsynth::quality nlohmann_json::nlohmann_json)
+add_dependencies(test_cli_quality graspsynth)

@@ -1,7 +1,9 @@
 // Qhull reference path of the grasp-wrench-space metrics (see gws.hpp).
 //
-// Qhull options: "Qt" (triangulated output) on top of Qhull's defaults, which merge facets only
-// where roundoff makes them non-convex ('C-0', plus 'Qx' from 5-D up). GraspIt!'s
+// Qhull options: Qhull's defaults, which merge facets only where roundoff makes them non-convex
+// ('C-0', plus 'Qx' from 5-D up). No 'Qt': triangulating the merged facets only multiplies the
+// facet list (~2.8x at 3 x 8) with copies of the same planes; the volume is exact without it.
+// GraspIt!'s
 // "Pp n Qx C-0.0001" pre-merges facets whose centrums lie within 1e-4 (absolute units) of a
 // neighbour's plane, which moves the merged facet planes by up to ~1e-4: far too coarse for a
 // reference that the fast path is checked against to 1e-6. With the default merging the facet
@@ -13,7 +15,8 @@
 // first (SVD, singular values below kRankTol * sigma_max are zero), and a flat set gives
 // HullFacets{flat = true}. Qhull's own "flat" errors on nearly flat sets that pass that test
 // (QH6154 initial simplex is flat, QH6214 too few points, QH6228 too degenerate) are retried once
-// with 'Qs' (search all points for the initial simplex) and otherwise also reported as flat.
+// with 'Qs' (search all points for the initial simplex) and otherwise also reported as flat;
+// precision errors (nearly coplanar points of large Minkowski sums) are retried with 'Q12'.
 #include "graspsynth/quality/gws.hpp"
 
 #include <libqhullcpp/Qhull.h>
@@ -88,25 +91,36 @@ struct QhullRun {
 
 // Runs Qhull on the columns of `points` (contiguous dim x N, kept alive by the caller while the
 // run is used). Returns nullptr when Qhull reports the input as flat; throws QualityError for any
-// other Qhull failure.
+// other Qhull failure. A flat report is retried once with 'Qs' (initial simplex from all points),
+// a precision error once with 'Q12' (accept wide facets), as Qhull's own message suggests.
 std::unique_ptr<QhullRun> runQhull(const Eigen::MatrixXd& points) {
-  const char* const kOptions[] = {"Qt", "Qt Qs"};
-  for (const char* options : kOptions) {
+  std::string options;  // Qhull's defaults: 'C-0', and 'Qx' from 5-D up
+  for (int attempt = 0; attempt < 2; ++attempt) {
     auto run = std::make_unique<QhullRun>();
     try {
       run->qhull.setOutputStream(&run->messages);
       run->qhull.setErrorStream(&run->messages);
       run->qhull.runQhull("", static_cast<int>(points.rows()), static_cast<int>(points.cols()),
-                          points.data(), options);
+                          points.data(), options.c_str());
       return run;
     } catch (const orgQhull::QhullError& e) {
-      if (isFlatQhullError(e.errorCode())) continue;  // retry with 'Qs', then report flat
+      // The message of this error (Qhull may have printed warnings before it).
       std::string text = run->messages.str();
-      const auto start = text.find("QH");
-      if (start != std::string::npos) text = text.substr(start);
+      auto start = text.find("QH" + std::to_string(e.errorCode()));
+      if (start == std::string::npos) start = text.find("QH");
+      text = start == std::string::npos ? std::string(e.what()) : text.substr(start);
       const auto end = text.find('\n');
       if (end != std::string::npos) text.resize(end);
-      throw QualityError("Qhull failed: " + (text.empty() ? std::string(e.what()) : text));
+      const bool flat = isFlatQhullError(e.errorCode());
+      if (attempt == 0 && flat) {
+        options = "Qs";
+      } else if (attempt == 0 && text.find("precision error") != std::string::npos) {
+        options = "Q12";
+      } else if (flat) {
+        return nullptr;
+      } else {
+        throw QualityError("Qhull failed: " + text);
+      }
     }
   }
   return nullptr;
@@ -187,6 +201,37 @@ double rayInterval(const Eigen::MatrixXd& normals, const Eigen::VectorXd& offset
   return hi;
 }
 
+// sum_i conv({0} U W_i) as a point set, pruned to hull vertices after each contact; the last
+// sum is left unpruned when prune_last is false (the caller hulls it anyway).
+Eigen::MatrixXd minkowskiSum(const WrenchSet& set, long max_points, bool prune_last) {
+  const int dim = set.dim;
+  requireFinite(set.wrenches, "L-infinity GWS");
+  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(dim, 1);  // the Minkowski sum so far: {0}
+  for (int i = 0; i < set.contactCount(); ++i) {
+    const Eigen::Index begin = set.contact_begin[i];
+    const Eigen::Index count = set.contact_begin[i + 1] - begin;
+    const long size = static_cast<long>(sum.cols()) * static_cast<long>(count + 1);
+    if (size > max_points)
+      throw std::invalid_argument(
+          "L-infinity GWS: the Minkowski sum up to contact " + std::to_string(i) + " has " +
+          std::to_string(size) + " points, which exceeds the maximum of " +
+          std::to_string(max_points) + "; use --method fast or fewer contacts/edges");
+    Eigen::MatrixXd next(dim, size);
+    for (Eigen::Index a = 0; a < sum.cols(); ++a) {
+      const Eigen::Index base = a * (count + 1);
+      next.col(base) = sum.col(a);  // + 0
+      for (Eigen::Index j = 0; j < count; ++j)
+        next.col(base + 1 + j) = sum.col(a) + set.wrenches.col(begin + j);
+    }
+    if (!prune_last && i + 1 == set.contactCount()) return next;
+    const std::vector<Eigen::Index> keep = hullVertexIndices(next);
+    sum.resize(dim, static_cast<Eigen::Index>(keep.size()));
+    for (std::size_t j = 0; j < keep.size(); ++j)
+      sum.col(static_cast<Eigen::Index>(j)) = next.col(keep[j]);
+  }
+  return sum;
+}
+
 }  // namespace
 
 HullFacets qhullFacets(const Eigen::Ref<const Eigen::MatrixXd>& points) {
@@ -224,31 +269,7 @@ HullFacets qhullFacets(const Eigen::Ref<const Eigen::MatrixXd>& points) {
 }
 
 Eigen::MatrixXd minkowskiLinfPoints(const WrenchSet& set, long max_points) {
-  const int dim = set.dim;
-  requireFinite(set.wrenches, "L-infinity GWS");
-  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(dim, 1);  // the Minkowski sum so far: {0}
-  for (int i = 0; i < set.contactCount(); ++i) {
-    const Eigen::Index begin = set.contact_begin[i];
-    const Eigen::Index count = set.contact_begin[i + 1] - begin;
-    const long size = static_cast<long>(sum.cols()) * static_cast<long>(count + 1);
-    if (size > max_points)
-      throw std::invalid_argument(
-          "L-infinity GWS: the Minkowski sum up to contact " + std::to_string(i) + " has " +
-          std::to_string(size) + " points, which exceeds the maximum of " +
-          std::to_string(max_points) + "; use --method fast or fewer contacts/edges");
-    Eigen::MatrixXd next(dim, size);
-    for (Eigen::Index a = 0; a < sum.cols(); ++a) {
-      const Eigen::Index base = a * (count + 1);
-      next.col(base) = sum.col(a);  // + 0
-      for (Eigen::Index j = 0; j < count; ++j)
-        next.col(base + 1 + j) = sum.col(a) + set.wrenches.col(begin + j);
-    }
-    const std::vector<Eigen::Index> keep = hullVertexIndices(next);
-    sum.resize(dim, static_cast<Eigen::Index>(keep.size()));
-    for (std::size_t j = 0; j < keep.size(); ++j)
-      sum.col(static_cast<Eigen::Index>(j)) = next.col(keep[j]);
-  }
-  return sum;
+  return minkowskiSum(set, max_points, true);
 }
 
 bool forceClosureQhull(const Eigen::Ref<const Eigen::MatrixXd>& W) {
@@ -261,15 +282,14 @@ double epsilonL1Qhull(const Eigen::Ref<const Eigen::MatrixXd>& W) {
 }
 
 double epsilonLinfQhull(const WrenchSet& set, long max_points) {
-  const Eigen::MatrixXd points = minkowskiLinfPoints(set, max_points);
-  const HullFacets facets = qhullFacets(points);
+  const HullFacets facets = qhullFacets(minkowskiSum(set, max_points, false));
   return originInterior(facets, maxColumnNorm(set.wrenches)) ? minOffset(facets) : 0.0;
 }
 
 double volumeL1(const Eigen::Ref<const Eigen::MatrixXd>& W) { return qhullFacets(W).volume; }
 
 double volumeLinf(const WrenchSet& set, long max_points) {
-  return qhullFacets(minkowskiLinfPoints(set, max_points)).volume;
+  return qhullFacets(minkowskiSum(set, max_points, false)).volume;
 }
 
 // Largest s >= 0 with s u in conv(W). Full-dimensional hull: the facets give the interval of s
