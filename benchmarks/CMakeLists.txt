@@ -1,1 +1,4 @@
 # Google Benchmark binaries: built, never run as tests.
+add_executable(bench_geometry bench_geometry.cpp)
+target_link_libraries(bench_geometry PRIVATE graspsynth::geometry benchmark::benchmark graspsynth_warnings)
+target_compile_definitions(bench_geometry PRIVATE GRASPSYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

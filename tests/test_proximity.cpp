@@ -30,26 +30,6 @@ Eigen::Isometry3d randomRotation(std::mt19937_64& rng) {
   return X;
 }
 
-// Brute-force first hit (Moeller-Trumbore over every triangle).
-double bruteForceRay(const g::TriangleMesh& m, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
-  double best = std::numeric_limits<double>::infinity();
-  for (Eigen::Index t = 0; t < m.triangles.cols(); ++t) {
-    const Eigen::Vector3d a = m.vertices.col(m.triangles(0, t));
-    const Eigen::Vector3d e1 = m.vertices.col(m.triangles(1, t)) - a;
-    const Eigen::Vector3d e2 = m.vertices.col(m.triangles(2, t)) - a;
-    const Eigen::Vector3d p = d.cross(e2);
-    const double det = e1.dot(p);
-    if (det == 0) continue;
-    const Eigen::Vector3d s = o - a;
-    const double u = s.dot(p) / det;
-    const Eigen::Vector3d q = s.cross(e1);
-    const double v = d.dot(q) / det;
-    const double tt = e2.dot(q) / det;
-    if (u >= 0 && v >= 0 && u + v <= 1 && tt >= 0) best = std::min(best, tt);
-  }
-  return best;
-}
-
 class ProximityBV : public ::testing::TestWithParam<g::BvType> {};
 
 }  // namespace
@@ -168,12 +148,14 @@ TEST(Proximity, RayMatchesBruteForce) {
   for (int i = 0; i < 2000; ++i) {
     const Eigen::Vector3d o = Eigen::Vector3d(0, 0, 0.045) + 0.08 * Eigen::Vector3d(n(rng), n(rng), n(rng));
     const Eigen::Vector3d d = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
-    const double expected = bruteForceRay(mug, o, d);
+    const auto expected = g::raycastAllTriangles(mug, o, d);
     const auto hit = object.raycast(o, d);
-    ASSERT_EQ(hit.has_value(), std::isfinite(expected)) << i;
+    ASSERT_EQ(hit.has_value(), expected.has_value()) << i;
     if (hit) {
       ++hits;
-      ASSERT_NEAR(hit->distance, expected, 1e-12) << i;
+      ASSERT_NEAR(hit->distance, expected->distance, 1e-12) << i;
+      ASSERT_TRUE(hit->n_object_hit.isApprox(expected->n_object_hit, 1e-9) ||
+                  hit->triangle != expected->triangle);
       ASSERT_NEAR(hit->n_object_hit.norm(), 1.0, 1e-12);
       ASSERT_EQ(hit->entering, hit->n_object_hit.dot(d) < 0);
     }

@@ -26,9 +26,6 @@
 namespace graspsynth::geometry {
 namespace {
 
-// Distances at or below this (m) count as contact and go to the penetration query.
-constexpr double kContactDistance = 1e-12;
-
 template <class BV>
 std::shared_ptr<fcl::BVHModel<BV>> buildModel(const TriangleMesh& mesh) {
   std::vector<fcl::Vector3d> points(static_cast<std::size_t>(mesh.vertices.cols()));
@@ -284,31 +281,35 @@ PenetrationResult ObjectProximity::penetration(const Shape& shape,
 
 DistanceResult ObjectProximity::distance(const Shape& shape,
                                          const Eigen::Isometry3d& X_object_shape) const {
+  DistanceResult out;
+  // Collision first: FCL's BVH distance is unsigned and slow when the shapes intersect (it
+  // cannot prune), while the collision query stops early.
+  const PenetrationResult pen = penetration(shape, X_object_shape, 4);
+  if (pen.colliding) {
+    out.colliding = true;
+    out.distance = -pen.depth;
+    out.p_object_on_object = pen.p_object_contact;
+    out.p_object_on_shape = pen.p_object_contact;
+    return out;
+  }
   const BvType bv = impl_->options.distance_bv;
   fcl::DistanceRequestd request(true);
+  // FCL's own GJK is ~20 % faster than libccd here; abs_err lets the BVH traversal prune
+  // bounding volumes that cannot improve the distance by more than the tolerance.
+  request.gjk_solver_type = fcl::GST_INDEP;
+  request.abs_err = impl_->options.distance_tolerance;
   fcl::DistanceResultd result;
   fcl::distance(impl_->models.get(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
                 X_object_shape, request, result);
-  DistanceResult out;
-  // FCL 0.7 reports ~0 (sometimes a denormal) when the shapes touch or intersect.
-  if (result.min_distance > kContactDistance) {
-    out.distance = result.min_distance;
-    out.p_object_on_object = result.nearest_points[0];
-    // FCL 0.7 returns the shape's nearest point in the shape frame for BVH-vs-primitive pairs
-    // and in the object frame for BVH-vs-BVH: take whichever is consistent with the distance.
-    const Eigen::Vector3d local = X_object_shape * result.nearest_points[1];
-    const Eigen::Vector3d world = result.nearest_points[1];
-    const double err_local = std::abs((local - out.p_object_on_object).norm() - out.distance);
-    const double err_world = std::abs((world - out.p_object_on_object).norm() - out.distance);
-    out.p_object_on_shape = err_local <= err_world ? local : world;
-    return out;
-  }
-  // Touching or intersecting: FCL's BVH distance is not signed; use the contact depth.
-  const PenetrationResult pen = penetration(shape, X_object_shape);
-  out.colliding = true;
-  out.distance = -pen.depth;
-  out.p_object_on_object = pen.colliding ? pen.p_object_contact : result.nearest_points[0];
-  out.p_object_on_shape = pen.colliding ? pen.p_object_contact : result.nearest_points[1];
+  out.distance = std::max(0.0, result.min_distance);
+  out.p_object_on_object = result.nearest_points[0];
+  // FCL 0.7 returns the shape's nearest point in the shape frame for BVH-vs-primitive pairs and
+  // in the object frame for BVH-vs-BVH: take whichever is consistent with the distance.
+  const Eigen::Vector3d local = X_object_shape * result.nearest_points[1];
+  const Eigen::Vector3d world = result.nearest_points[1];
+  const double err_local = std::abs((local - out.p_object_on_object).norm() - out.distance);
+  const double err_world = std::abs((world - out.p_object_on_object).norm() - out.distance);
+  out.p_object_on_shape = err_local <= err_world ? local : world;
   return out;
 }
 
@@ -329,6 +330,43 @@ std::optional<RayHit> ObjectProximity::raycast(const Eigen::Vector3d& p_object_o
   out.triangle = hit->triangle;
   out.entering = hit->dot < 0.0;
   return out;
+}
+
+std::optional<RayHit> raycastAllTriangles(const TriangleMesh& mesh,
+                                          const Eigen::Vector3d& p_object_origin,
+                                          const Eigen::Vector3d& direction_object,
+                                          double max_distance) {
+  const double len = direction_object.norm();
+  if (!(len > 0.0) || !std::isfinite(len) || !p_object_origin.allFinite() ||
+      std::isnan(max_distance) || max_distance < 0)
+    return std::nullopt;
+  const Eigen::Vector3d d = direction_object / len;
+  std::optional<RayHit> best;
+  double best_t = max_distance;
+  for (Eigen::Index t = 0; t < mesh.triangles.cols(); ++t) {
+    const Eigen::Vector3d a = mesh.vertices.col(mesh.triangles(0, t));
+    const Eigen::Vector3d e1 = mesh.vertices.col(mesh.triangles(1, t)) - a;
+    const Eigen::Vector3d e2 = mesh.vertices.col(mesh.triangles(2, t)) - a;
+    const Eigen::Vector3d p = d.cross(e2);
+    const double det = e1.dot(p);
+    if (det == 0.0) continue;
+    const Eigen::Vector3d s = p_object_origin - a;
+    const double u = s.dot(p) / det;
+    if (u < 0.0 || u > 1.0) continue;
+    const Eigen::Vector3d q = s.cross(e1);
+    const double v = d.dot(q) / det;
+    const double hit_t = e2.dot(q) / det;
+    if (v < 0.0 || u + v > 1.0 || hit_t < 0.0 || hit_t > best_t) continue;
+    best_t = hit_t;
+    RayHit hit;
+    hit.distance = hit_t;
+    hit.p_object_hit = p_object_origin + hit_t * d;
+    hit.n_object_hit = e1.cross(e2).normalized();
+    hit.triangle = static_cast<int>(t);
+    hit.entering = hit.n_object_hit.dot(d) < 0.0;
+    best = hit;
+  }
+  return best;
 }
 
 bool ObjectProximity::contains(const Eigen::Vector3d& p_object) const {

@@ -51,13 +51,20 @@ class Shape {
 /// Bounding-volume type of the object's FCL BVH (see README for the measurements).
 enum class BvType { OBBRSS, RSS, OBB };
 
+/// Defaults are the fastest measured on the shared YCB meshes (benchmarks/bench_geometry.cpp):
+/// OBB for collision (about 2x faster than OBBRSS/RSS), RSS for distance (on par with OBBRSS).
 struct ProximityOptions {
-  BvType collision_bv = BvType::OBBRSS;  ///< BVH used for collide/penetration
-  BvType distance_bv = BvType::OBBRSS;   ///< BVH used for distance (OBB not allowed: no distance)
+  BvType collision_bv = BvType::OBB;  ///< BVH used for collide/penetration
+  BvType distance_bv = BvType::RSS;   ///< BVH used for distance (OBB not allowed: no distance)
+  /// Absolute error allowed in distance() for separated shapes, m (FCL abs_err: the BVH
+  /// traversal may stop when it cannot improve by more). 0 = exact. 1e-4 measured no faster on
+  /// the YCB meshes, so the default is exact.
+  double distance_tolerance = 0.0;
 };
 
 /// Result of distance(): for separated shapes the exact distance and the nearest points; for
-/// intersecting shapes distance = -penetration depth (an estimate, see penetration()).
+/// intersecting shapes distance = -penetration depth (see penetration()) and both points are the
+/// deepest contact point.
 struct DistanceResult {
   double distance = 0.0;                                        ///< m, < 0 when colliding
   Eigen::Vector3d p_object_on_object = Eigen::Vector3d::Zero();  ///< nearest point on the object
@@ -65,7 +72,10 @@ struct DistanceResult {
   bool colliding = false;
 };
 
-/// Result of penetration(): contact summary when the shape intersects the object.
+/// Result of penetration(): contact summary when the shape intersects the object. FCL finds the
+/// contact triangles; the depth is how far the shape reaches past the plane of a contact
+/// triangle (support function), the largest over the contacts: exact for a face contact, an
+/// upper bound near edges and corners.
 struct PenetrationResult {
   bool colliding = false;
   double depth = 0.0;        ///< largest penetration depth over the contacts, m (>= 0)
@@ -102,7 +112,8 @@ class ObjectProximity {
   /// Distance between the surface and the shape, with nearest points (object frame).
   DistanceResult distance(const Shape& shape, const Eigen::Isometry3d& X_object_shape) const;
 
-  /// Collision with contacts and the largest penetration depth (max_contacts caps the work).
+  /// Collision with contacts and the largest penetration depth (max_contacts caps the work and
+  /// the number of contact triangles the depth is taken over).
   PenetrationResult penetration(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
                                 int max_contacts = 16) const;
 
@@ -125,5 +136,12 @@ class ObjectProximity {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Reference ray cast: the same query as ObjectProximity::raycast by a loop over every
+/// triangle, no BVH (O(triangles)); for cross-checks and benchmarks.
+std::optional<RayHit> raycastAllTriangles(
+    const TriangleMesh& mesh, const Eigen::Vector3d& p_object_origin,
+    const Eigen::Vector3d& direction_object,
+    double max_distance = std::numeric_limits<double>::infinity());
 
 }  // namespace graspsynth::geometry

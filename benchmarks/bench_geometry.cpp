@@ -1,0 +1,201 @@
+// Geometry benchmarks on the shared YCB meshes (textured_simple_reoriented.obj, ~15.7k
+// triangles; falls back to meshes/bottle.obj when ../shared is absent): load time, BVH build,
+// FCL collide/distance/penetration per query for each bounding-volume type, and ray casts with
+// the library's AABB tree against a brute-force loop over all triangles (the reference).
+#include "graspsynth/geometry/mass_properties.hpp"
+#include "graspsynth/geometry/mesh.hpp"
+#include "graspsynth/geometry/proximity.hpp"
+#include "graspsynth/geometry/sampling.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace g = graspsynth::geometry;
+
+namespace {
+
+std::string meshPath(const std::string& object) {
+  for (const std::string& root : {std::string(GRASPSYNTH_SOURCE_DIR) + "/../shared/meshes/ycb-like/",
+                                 std::string("/work/shared/meshes/ycb-like/")}) {
+    const std::string p = root + object + "/textured_simple_reoriented.obj";
+    if (std::filesystem::exists(p)) return p;
+  }
+  return std::string(GRASPSYNTH_SOURCE_DIR) + "/meshes/bottle.obj";
+}
+
+const std::vector<std::string> kObjects = {"006_mustard_bottle", "035_power_drill",
+                                           "002_master_chef_can"};
+
+// Poses of a finger-sized shape near the surface: at a surface sample, offset along the normal
+// by -0.5..+5 cm, random orientation. About half collide (hit_fraction).
+std::vector<Eigen::Isometry3d> nearSurfacePoses(const g::TriangleMesh& mesh, int count) {
+  g::SamplingOptions options;
+  options.count = count;
+  options.seed = 42;
+  const g::SurfaceSamples s = g::sampleSurface(mesh, options);
+  std::mt19937_64 rng(43);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> offset(-0.005, 0.05);
+  std::vector<Eigen::Isometry3d> poses;
+  for (int i = 0; i < count; ++i) {
+    Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+    q.normalize();
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = q.toRotationMatrix();
+    X.translation() = s.points.col(i) + offset(rng) * s.normals.col(i);
+    poses.push_back(X);
+  }
+  return poses;
+}
+
+struct Fixture {
+  g::TriangleMesh mesh;
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> rays;  // origin, unit direction
+};
+
+const Fixture& fixture(int object) {
+  static std::vector<Fixture> cache(kObjects.size());
+  Fixture& f = cache[static_cast<std::size_t>(object)];
+  if (f.mesh.triangles.cols() == 0) {
+    f.mesh = g::loadMesh(meshPath(kObjects[static_cast<std::size_t>(object)]));
+    f.poses = nearSurfacePoses(f.mesh, 512);
+    // Finger-closing rays: from 5 cm outside a surface sample, inward along -normal, jittered.
+    g::SamplingOptions options;
+    options.count = 512;
+    options.seed = 44;
+    const g::SurfaceSamples s = g::sampleSurface(f.mesh, options);
+    std::mt19937_64 rng(45);
+    std::normal_distribution<double> n(0.0, 0.2);
+    for (int i = 0; i < options.count; ++i) {
+      const Eigen::Vector3d d =
+          (-s.normals.col(i) + Eigen::Vector3d(n(rng), n(rng), n(rng))).normalized();
+      f.rays.emplace_back(s.points.col(i) - 0.05 * d, d);
+    }
+  }
+  return f;
+}
+
+g::ProximityOptions bvOptions(int bv) {
+  g::ProximityOptions o;
+  o.collision_bv = static_cast<g::BvType>(bv);
+  o.distance_bv = o.collision_bv == g::BvType::OBB ? g::BvType::OBBRSS : o.collision_bv;
+  return o;
+}
+
+void setLabel(benchmark::State& state, int object, int bv = -1) {
+  static const char* kBv[] = {"OBBRSS", "RSS", "OBB"};
+  std::string label = kObjects[static_cast<std::size_t>(object)];
+  if (bv >= 0) label += std::string("/") + kBv[bv];
+  state.SetLabel(label + " tris=" + std::to_string(fixture(object).mesh.triangles.cols()));
+}
+
+void BM_LoadMesh(benchmark::State& state) {
+  const int object = static_cast<int>(state.range(0));
+  const std::string path = meshPath(kObjects[static_cast<std::size_t>(object)]);
+  for (auto _ : state) benchmark::DoNotOptimize(g::loadMesh(path));
+  setLabel(state, object);
+}
+BENCHMARK(BM_LoadMesh)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+void BM_MassProperties(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(g::computeMassProperties(f.mesh));
+  setLabel(state, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_MassProperties)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+void BM_BuildProximity(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  const g::ProximityOptions options = bvOptions(static_cast<int>(state.range(1)));
+  for (auto _ : state) g::ObjectProximity object(f.mesh, options);
+  setLabel(state, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+}
+BENCHMARK(BM_BuildProximity)->ArgsProduct({{0}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+
+// One query per iteration, cycling over 512 near-surface poses.
+template <class Query>
+void runQueries(benchmark::State& state, bool distance_query, Query&& query) {
+  const int object = static_cast<int>(state.range(0));
+  const int bv = static_cast<int>(state.range(1));
+  const Fixture& f = fixture(object);
+  const g::ObjectProximity proximity(f.mesh, bvOptions(bv));
+  const g::Shape capsule = g::Shape::capsule(0.01, 0.04);
+  std::size_t i = 0;
+  long hits = 0;
+  for (auto _ : state) {
+    hits += query(proximity, capsule, f.poses[i]) ? 1 : 0;
+    i = (i + 1) % f.poses.size();
+  }
+  state.counters["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+  setLabel(state, object, distance_query && bv == 2 ? 0 : bv);
+}
+
+void BM_Collide(benchmark::State& state) {
+  runQueries(state, false, [](const g::ObjectProximity& o, const g::Shape& s, const Eigen::Isometry3d& X) {
+    return o.collides(s, X);
+  });
+}
+BENCHMARK(BM_Collide)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+
+void BM_Distance(benchmark::State& state) {
+  runQueries(state, true, [](const g::ObjectProximity& o, const g::Shape& s, const Eigen::Isometry3d& X) {
+    return o.distance(s, X).colliding;
+  });
+}
+BENCHMARK(BM_Distance)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+
+void BM_Penetration(benchmark::State& state) {
+  runQueries(state, false, [](const g::ObjectProximity& o, const g::Shape& s, const Eigen::Isometry3d& X) {
+    return o.penetration(s, X).colliding;
+  });
+}
+BENCHMARK(BM_Penetration)->ArgsProduct({{0}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+
+void BM_Raycast(benchmark::State& state) {
+  const int object = static_cast<int>(state.range(0));
+  const Fixture& f = fixture(object);
+  const g::ObjectProximity proximity(f.mesh);
+  std::size_t i = 0;
+  long hits = 0;
+  for (auto _ : state) {
+    hits += proximity.raycast(f.rays[i].first, f.rays[i].second, 0.2) ? 1 : 0;
+    i = (i + 1) % f.rays.size();
+  }
+  state.counters["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+  setLabel(state, object);
+}
+BENCHMARK(BM_Raycast)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+
+// Reference: raycastAllTriangles (Moeller-Trumbore over every triangle, no BVH).
+void BM_RaycastBruteForce(benchmark::State& state) {
+  const int object = static_cast<int>(state.range(0));
+  const Fixture& f = fixture(object);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(g::raycastAllTriangles(f.mesh, f.rays[i].first, f.rays[i].second, 0.2));
+    i = (i + 1) % f.rays.size();
+  }
+  setLabel(state, object);
+}
+BENCHMARK(BM_RaycastBruteForce)->DenseRange(0, 0)->Unit(benchmark::kMicrosecond);
+
+void BM_SampleSurface(benchmark::State& state) {
+  const Fixture& f = fixture(0);
+  g::SamplingOptions options;
+  options.count = 1000;
+  options.method = static_cast<g::SamplingMethod>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(g::sampleSurface(f.mesh, options));
+  state.SetLabel(state.range(0) == 0 ? "uniform 1000" : "farthest-point 1000 of 8000");
+}
+BENCHMARK(BM_SampleSurface)->DenseRange(0, 1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
