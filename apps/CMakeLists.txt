@@ -3,9 +3,11 @@ set(GRASPSYNTH_APP_SOURCES
   common.cpp
   quality_command.cpp
   inspect_command.cpp
+  plan_command.cpp
 )
 add_executable(graspsynth ${GRASPSYNTH_APP_SOURCES})
 target_link_libraries(graspsynth PRIVATE graspsynth::quality graspsynth::geometry
+  graspsynth::planner
   nlohmann_json::nlohmann_json
   CLI11::CLI11 graspsynth_warnings)
 

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   graspsynth::apps::Runner runner;
   graspsynth::apps::addQualityCommand(app, runner);
   graspsynth::apps::addInspectCommand(app, runner);
+  graspsynth::apps::addPlanCommand(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,146 @@
+// graspsynth plan MESH --hand NAME|CONFIG: ranked force-closure grasps of a mesh as
+// "graspsynth.grasps/1" JSON (or a table). Exit 0 with grasps, 2 on bad input, 3 when no
+// force-closure grasp was found (empty list written, reason on stderr).
+#include "commands.hpp"
+#include "common.hpp"
+
+#include "graspsynth/geometry/mesh.hpp"
+#include "graspsynth/planner/hand.hpp"
+#include "graspsynth/planner/output.hpp"
+#include "graspsynth/planner/planner.hpp"
+#include "graspsynth/quality/quality.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include <unistd.h>
+
+namespace graspsynth::apps {
+namespace {
+
+struct PlanCli {
+  std::string mesh;
+  std::string hand = "parallel-jaw";
+  std::string units = "m";
+  double scale = 1.0;
+  std::string out;
+  std::string format = "json";
+  std::string metric = "epsilon_l1";
+  std::string support_plane;
+  int num_grasps = 10;
+  double time_limit = 2.0;
+  long max_candidates = 20000;
+  int threads = 1;
+  unsigned long long seed = 1;
+  int cone_edges = 8;
+  double min_distance = 0.01;
+  bool no_progress = false;
+};
+
+int runPlan(const PlanCli& cli) {
+  planner::PlanOptions options;
+  options.num_grasps = cli.num_grasps;
+  options.time_limit = cli.time_limit;
+  options.max_candidates = cli.max_candidates;
+  options.threads = cli.threads;
+  options.seed = cli.seed;
+  options.min_pose_distance = cli.min_distance;
+  options.evaluator.cone_edges = cli.cone_edges;
+  const unsigned metric = quality::parseMetrics(cli.metric);
+  if (metric == 0 || (metric & (metric - 1)) != 0)
+    throw std::invalid_argument("--metric: expected one metric name (e.g. epsilon_l1), got '" +
+                                cli.metric + "'");
+  if (metric == quality::kTaskResistance)
+    throw std::invalid_argument("--metric: task_resistance needs a task wrench; not supported by plan");
+  options.evaluator.score_metric = static_cast<quality::Metric>(metric);
+  options.evaluator.metrics = quality::kForceClosure | metric;
+  if (cli.format != "json" && cli.format != "table")
+    throw std::invalid_argument("--format: expected json or table, got '" + cli.format + "'");
+  planner::OutputInfo info;
+  info.object_file = cli.mesh;
+  if (!cli.support_plane.empty()) {
+    options.evaluator.support_plane = planner::parseSupportPlane(cli.support_plane);
+    info.support_plane = cli.support_plane;
+  }
+  planner::validate(options);
+
+  geometry::LoadOptions load;
+  load.units = geometry::unitsFromString(cli.units);
+  if (!std::isfinite(cli.scale) || cli.scale <= 0)
+    throw std::invalid_argument("--scale: must be finite and > 0, got " + std::to_string(cli.scale));
+  load.scale = cli.scale;
+  info.units = geometry::toString(load.units);
+  info.scale = cli.scale;
+  const planner::Hand hand = planner::loadHand(cli.hand);
+  const geometry::TriangleMesh mesh = geometry::loadMesh(cli.mesh, load);
+
+  const bool tty = !cli.no_progress && ::isatty(STDERR_FILENO);
+  if (tty)
+    options.progress = [](double f) {
+      const int width = 30, filled = static_cast<int>(f * width + 0.5);
+      std::fprintf(stderr, "\rplanning [%.*s%*s] %3d%%", filled,
+                   "##############################", width - filled, "",
+                   static_cast<int>(f * 100 + 0.5));
+      std::fflush(stderr);
+    };
+  const planner::PlanResult result = planner::planGrasps(hand, mesh, options);
+  if (tty) std::fprintf(stderr, "\r%60s\r", "");
+
+  const std::string text = cli.format == "json"
+                               ? planner::graspsToJson(hand, options, result, info)
+                               : planner::graspsToTable(hand, options, result, info);
+  writeOutput(cli.out, text);
+  if (result.grasps.empty()) {
+    std::string why;
+    if (result.force_closure_count == 0) {
+      const auto it = result.status_counts.find("open_hand_collides");
+      const long collide = it == result.status_counts.end() ? 0 : it->second;
+      why = "no force-closure grasp among " + std::to_string(result.candidates_evaluated) +
+            " candidates";
+      if (collide * 10 >= result.candidates_evaluated * 9)
+        why += " (the open hand collides with the object in " + std::to_string(collide) +
+               " of them: the object is probably larger than the hand opening)";
+    } else {
+      why = std::to_string(result.force_closure_count) +
+            " force-closure candidates, but every approach from the pre-grasp collides";
+    }
+    std::cerr << "graspsynth: no grasp found: " << why << "\n";
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void addPlanCommand(CLI::App& app, Runner& runner) {
+  auto cli = std::make_shared<PlanCli>();
+  CLI::App* sub = app.add_subcommand("plan", "ranked force-closure grasps of a mesh for a hand");
+  sub->add_option("MESH", cli->mesh, "object mesh file (OBJ, STL, PLY, OFF, glTF, COLLADA)")->required();
+  sub->add_option("--hand", cli->hand,
+                  "built-in hand (parallel-jaw, three-finger) or a hand config JSON file "
+                  "(default parallel-jaw)");
+  sub->add_option("--units", cli->units, "length unit of the mesh file: m (default), cm or mm");
+  sub->add_option("--scale", cli->scale, "extra uniform scale applied after --units (default 1)");
+  sub->add_option("--out", cli->out, "output file, written atomically (default stdout)");
+  sub->add_option("--format", cli->format, "json (default) or table");
+  sub->add_option("--metric", cli->metric, "ranking metric (default epsilon_l1)");
+  sub->add_option("--num-grasps", cli->num_grasps, "grasps to output (default 10)");
+  sub->add_option("--time-limit", cli->time_limit, "search budget in seconds, <= 0: none (default 2)");
+  sub->add_option("--max-candidates", cli->max_candidates, "candidate budget (default 20000)");
+  sub->add_option("--threads", cli->threads, "worker threads (default 1)");
+  sub->add_option("--seed", cli->seed, "random seed (default 1)");
+  sub->add_option("--cone-edges", cli->cone_edges, "friction cone edges (default 8)");
+  sub->add_option("--min-distance", cli->min_distance,
+                  "minimum pose distance between output grasps, m + 0.05 m/rad (default 0.01)");
+  sub->add_option("--support-plane", cli->support_plane,
+                  "keep the hand on the free side of a plane: z=0, -z=0.2 or nx,ny,nz,d");
+  sub->add_flag("--no-progress", cli->no_progress, "no progress bar even on a terminal");
+  sub->callback([cli, &runner] { runner = [cli] { return runPlan(*cli); }; });
+}
+
+}  // namespace graspsynth::apps

@@ -1,0 +1,127 @@
+// One grasp candidate, end to end: place the open hand at X_object_tcp, close the actuated
+// joints until the fingers touch (conservative advancement on FCL distances), read the contacts
+// (points on the mesh, outward mesh normals, object frame) and score them with quality/.
+#pragma once
+
+#include "graspsynth/geometry/proximity.hpp"
+#include "graspsynth/planner/hand.hpp"
+#include "graspsynth/quality/quality.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace graspsynth::planner {
+
+/// Half-space n . p >= offset (object frame) the hand must stay in (a table top).
+struct SupportPlane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit, pointing to the free side
+  double offset = 0.0;
+};
+
+/// Parses "z=0", "-z=0.1", "x=-0.02" (axis, optional minus for the free side below) or
+/// "nx,ny,nz,d" (free side n . p >= d). Throws std::invalid_argument naming the value.
+SupportPlane parseSupportPlane(const std::string& text);
+
+struct GraspContact {
+  std::string link;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< on the mesh surface, object frame
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); ///< outward unit mesh normal
+  double mu = 0.5;
+  quality::ContactModel model = quality::ContactModel::Soft;
+  double torsional_friction = 0.0;
+  double gap = 0.0;  ///< distance pad - surface when closing stopped [m]
+};
+
+struct EvaluatorOptions {
+  double contact_tolerance = 1.0e-3;  ///< a contact link this close to the surface touches [m]
+  double stop_distance = 3.0e-4;      ///< closing stops once a finger is this close [m]
+  double penetration_tolerance = 1.0e-3;  ///< allowed hand-plane overlap [m]
+  int max_closing_steps = 40;
+  double merge_distance = 2.0e-3;     ///< contacts of one link closer than this are merged [m]
+  int cone_edges = 8;
+  unsigned metrics = quality::kForceClosure | quality::kEpsilonL1;  ///< during the search
+  quality::Metric score_metric = quality::kEpsilonL1;
+  std::optional<SupportPlane> support_plane;
+};
+
+enum class CandidateStatus {
+  ForceClosure, NotForceClosure, OpenHandCollides, TooFewContacts, GraspCollides, PlaneCollides,
+  TooWide
+};
+const char* toString(CandidateStatus status);
+
+struct GraspCandidate {
+  CandidateStatus status = CandidateStatus::TooFewContacts;
+  Eigen::Isometry3d X_object_tcp = Eigen::Isometry3d::Identity();  ///< at the grasp
+  Eigen::VectorXd pregrasp_joints;  ///< actuated, open
+  Eigen::VectorXd grasp_joints;     ///< actuated, after closing
+  std::vector<GraspContact> contacts;
+  quality::QualityResult quality;
+  double score = 0.0;
+  double width = -1.0;              ///< parallel jaw opening at the grasp [m]; < 0 n/a
+  bool forceClosure() const { return status == CandidateStatus::ForceClosure; }
+};
+
+/// Wrench options used for every score: torque about the COM, scaled by 1/max_radius.
+quality::WrenchOptions wrenchOptionsFor(const Eigen::Vector3d& center_of_mass, double max_radius,
+                                        int cone_edges);
+
+/// Quality contacts from grasp contacts.
+std::vector<quality::Contact> toQualityContacts(const std::vector<GraspContact>& contacts);
+
+/// Value of one metric from a QualityResult.
+double metricValue(const quality::QualityResult& result, quality::Metric metric);
+
+/// Immutable evaluator of candidates for one hand and one object; all methods are const and
+/// thread-safe (the hand, object and options are shared read-only).
+class GraspEvaluator {
+ public:
+  GraspEvaluator(const Hand& hand, const geometry::ObjectProximity& object,
+                 const Eigen::Vector3d& center_of_mass, double max_radius,
+                 const EvaluatorOptions& options);
+
+  /// True when the hand at X_object_tcp with actuated values q intersects the object or leaves
+  /// the support half-space (beyond penetration_tolerance).
+  bool collides(const Eigen::Isometry3d& X_object_tcp, const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  /// Full evaluation of a grasp pose (hand open there, then closed). check_open_hand = false
+  /// skips the open-hand collision test when the caller (the OMPL validity checker) did it.
+  GraspCandidate evaluate(const Eigen::Isometry3d& X_object_tcp, bool check_open_hand = true) const;
+
+  /// Re-scores a candidate's contacts with the given metrics (e.g. all, for the output).
+  quality::QualityResult score(const std::vector<GraspContact>& contacts, unsigned metrics) const;
+
+  const Hand& hand() const { return hand_; }
+  const geometry::ObjectProximity& object() const { return object_; }
+  const quality::WrenchOptions& wrenchOptions() const { return wrench_options_; }
+  const EvaluatorOptions& options() const { return options_; }
+
+ private:
+  // One independently closing finger: its joints move from v_open to v_closed as t goes 0 -> 1.
+  struct Mover {
+    std::vector<int> joints;
+    std::vector<double> v_open, v_closed;
+    std::vector<int> links;     ///< links whose pose depends on the mover's joints
+    double speed_bound = 1.0;   ///< max point speed per unit t [m]
+  };
+  double linkDistance(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
+                      const Eigen::Isometry3d& X_object_tcp,
+                      geometry::DistanceResult* nearest, int* shape) const;
+  bool planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_link,
+                     const Eigen::Isometry3d& X_object_tcp) const;
+
+  const Hand& hand_;
+  const geometry::ObjectProximity& object_;
+  EvaluatorOptions options_;
+  quality::WrenchOptions wrench_options_;
+  std::vector<Mover> movers_;
+  // Opposed prismatic pairs (parallel jaws with a mimic finger): re-centred after closing.
+  struct Pair { int mover_a, mover_b, actuated, joint_a, joint_b; Eigen::Vector3d axis_tcp; };
+  std::vector<Pair> pairs_;
+};
+
+}  // namespace graspsynth::planner

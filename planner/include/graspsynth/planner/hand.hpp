@@ -1,0 +1,143 @@
+// Robot hands for grasp planning: a kinematic tree read from URDF (urdfdom) plus a grasp config
+// (JSON) naming the TCP, approach and closing axes, actuated joints with open/closed values,
+// the links that may touch the object, friction and the pad contact model.
+//
+// Frames: every link pose the hand returns is X_tcp_link, the pose of the link in the TCP frame.
+// The TCP frame is the config's tcp_link (optionally offset); approach_axis and closing_axis are
+// unit vectors in the TCP frame. Joint values are SI (rad for revolute, m for prismatic).
+#pragma once
+
+#include "graspsynth/geometry/proximity.hpp"
+#include "graspsynth/quality/wrench.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace graspsynth::planner {
+
+/// One collision shape of a link, placed in the link frame.
+struct LinkShape {
+  geometry::Shape shape;
+  Eigen::Isometry3d X_link_shape = Eigen::Isometry3d::Identity();
+  std::string description;  ///< "box 0.02 0.01 0.05", "mesh /path/finger.obj" (for messages)
+  geometry::Shape::Type type = geometry::Shape::Type::Sphere;
+  Eigen::Vector3d dims = Eigen::Vector3d::Zero();  ///< box size; (radius, length, 0); (radius,0,0)
+  Eigen::Matrix3Xd points;                          ///< mesh vertices in the shape frame
+};
+
+/// Lowest value of n . p over the shape placed at X_frame_shape (n unit, frame of the caller):
+/// the support-plane test keeps this >= the plane offset.
+double lowestAlong(const LinkShape& shape, const Eigen::Isometry3d& X_frame_shape,
+                   const Eigen::Vector3d& n);
+
+struct HandLink {
+  std::string name;
+  int parent_joint = -1;        ///< index into Hand::joints(); -1 for the root link
+  std::vector<LinkShape> shapes;
+  bool contact = false;         ///< listed in contact_links: may touch the object
+};
+
+struct HandJoint {
+  enum class Type { Fixed, Revolute, Continuous, Prismatic };
+  std::string name;
+  Type type = Type::Fixed;
+  int parent_link = -1, child_link = -1;
+  Eigen::Isometry3d X_parent_joint = Eigen::Isometry3d::Identity();  ///< joint origin
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();                    ///< unit, joint frame
+  double lower = 0.0, upper = 0.0;
+  int mimic_of = -1;            ///< index of the joint this one mimics, -1 if none
+  double multiplier = 1.0, offset = 0.0;
+  int actuated = -1;            ///< index into Hand::actuated() when this joint is actuated
+};
+
+struct ActuatedJoint {
+  std::string name;
+  int joint = -1;               ///< index into Hand::joints()
+  double open = 0.0, closed = 0.0;
+};
+
+/// Grasp config: the part of a hand description that URDF does not hold.
+struct HandConfig {
+  std::string name;
+  std::string root_link;
+  std::string tcp_link;                                       ///< empty = root_link
+  Eigen::Isometry3d X_tcplink_tcp = Eigen::Isometry3d::Identity();  ///< optional tcp offset
+  Eigen::Vector3d approach_axis = Eigen::Vector3d::UnitZ();   ///< TCP frame
+  Eigen::Vector3d closing_axis = Eigen::Vector3d::UnitY();    ///< TCP frame, normal to approach
+  std::vector<ActuatedJoint> actuated;                         ///< name, open, closed
+  std::vector<std::string> contact_links;
+  double mu = 0.5;
+  double max_width = 0.0;      ///< parallel jaw: largest opening between the pads [m]; 0 = n/a
+  quality::ContactModel contact_model = quality::ContactModel::Soft;
+  double torsional_friction = 0.005;  ///< soft pads: max torsion / normal force [m]
+  bool antipodal = false;             ///< candidate generation uses antipodal pairs
+  double standoff_min = 0.0, standoff_max = 0.03;  ///< TCP to surface point along approach [m]
+  double pregrasp_distance = 0.05;    ///< pre-grasp: backed off along -approach [m]
+};
+
+/// Immutable hand model: kinematic tree of the root link's subtree, collision shapes, config.
+class Hand {
+ public:
+  /// Builds a hand from URDF text and a config. Mesh filenames are resolved against
+  /// package_dirs (package://NAME/...) or base_dir (relative paths). Throws std::invalid_argument
+  /// naming the link, joint, field or file on bad input.
+  static Hand fromUrdf(const std::string& urdf_xml, const HandConfig& config,
+                       const std::map<std::string, std::string>& package_dirs,
+                       const std::string& base_dir, const std::string& source);
+
+  const std::string& name() const { return config_.name; }
+  const HandConfig& config() const { return config_; }
+  const std::vector<HandLink>& links() const { return links_; }     ///< parents before children
+  const std::vector<HandJoint>& joints() const { return joints_; }
+  const std::vector<ActuatedJoint>& actuated() const { return config_.actuated; }
+  int dof() const { return static_cast<int>(config_.actuated.size()); }
+  const std::string& tcpLink() const { return config_.tcp_link; }
+  const std::string& source() const { return source_; }
+  int linkIndex(const std::string& name) const;  ///< -1 when absent
+
+  Eigen::VectorXd openJoints() const;
+  Eigen::VectorXd closedJoints() const;
+  /// Lower/upper bounds of each actuated joint (min/max of open, closed and URDF limits).
+  Eigen::VectorXd actuatedLower() const;
+  Eigen::VectorXd actuatedUpper() const;
+
+  /// Values of every joint (Hand::joints() order) for the actuated values q (mimic applied).
+  Eigen::VectorXd jointValues(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// X_tcp_link of every link for full joint values (from jointValues()).
+  std::vector<Eigen::Isometry3d> linkPosesFromJoints(
+      const Eigen::Ref<const Eigen::VectorXd>& joint_values) const;
+  /// X_tcp_link of every link for actuated values q.
+  std::vector<Eigen::Isometry3d> linkPoses(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  /// Bounding radius of all collision geometry about the TCP at the open configuration [m].
+  double reach() const { return reach_; }
+
+ private:
+  HandConfig config_;
+  std::vector<HandLink> links_;
+  std::vector<HandJoint> joints_;
+  Eigen::Isometry3d X_root_tcp_ = Eigen::Isometry3d::Identity();
+  std::string source_;
+  double reach_ = 0.0;
+};
+
+/// Names of the built-in hands ("parallel-jaw", "three-finger").
+std::vector<std::string> builtinHandNames();
+
+/// Loads a built-in hand by name, or a JSON grasp config file (its "urdf" path and
+/// "package_dirs" are relative to the config file). Throws std::invalid_argument naming the hand
+/// or file otherwise.
+Hand loadHand(const std::string& name_or_config_path);
+
+/// Parses a grasp config JSON text. `base_dir` resolves relative paths; returns the config and
+/// fills urdf_xml, package_dirs. Throws std::invalid_argument naming the field.
+HandConfig parseHandConfig(const std::string& json_text, const std::string& base_dir,
+                           const std::string& source, std::string& urdf_xml,
+                           std::map<std::string, std::string>& package_dirs);
+
+}  // namespace graspsynth::planner

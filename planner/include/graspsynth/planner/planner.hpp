@@ -1,0 +1,72 @@
+// The grasp search: an OMPL compound space SE(3) x R^n (hand pose x actuated joints), an FCL
+// state validity checker (hand vs object and the support plane), a surface-guided state sampler
+// (approach along the inward normal of a sampled surface point with sampled roll and standoff;
+// antipodal pairs for parallel jaws), refinement by sampling near the best candidates, and an
+// approach check (pre-grasp -> grasp) with OMPL's DiscreteMotionValidator.
+//
+// Determinism: candidates are generated in fixed-size batches; batch b uses an RNG seeded from
+// (seed, b) and rounds of `round_batches` batches end in a barrier after which the elite set
+// used for refinement is updated from the merged results. Results are merged in batch order, so
+// for a given seed the output depends only on the number of candidates evaluated, not on the
+// thread count or timing. When the time limit stops the run, only the completed prefix of
+// batches counts: the output equals that of a run with --max-candidates = candidates_evaluated.
+#pragma once
+
+#include "graspsynth/geometry/mesh.hpp"
+#include "graspsynth/planner/grasp.hpp"
+#include "graspsynth/planner/hand.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace graspsynth::planner {
+
+struct PlanOptions {
+  int num_grasps = 10;
+  double time_limit = 2.0;          ///< s; <= 0 means no limit (then max_candidates stops)
+  long max_candidates = 20000;
+  int threads = 1;
+  std::uint64_t seed = 1;
+  int batch_size = 64;              ///< candidates per batch (the unit of determinism)
+  int round_batches = 8;            ///< batches between elite updates
+  double refine_fraction = 0.5;     ///< share of a batch sampled near elites once some exist
+  int elite_count = 8;
+  double refine_distance = 0.01;    ///< m: size of the neighbourhood sampled around an elite
+  double min_pose_distance = 0.01;  ///< m: distinct grasps differ at least this much
+  double rotation_weight = 0.05;    ///< m per rad in the pose distance
+  int surface_samples = 4000;       ///< size of the seeded surface point pool
+  bool check_approach = true;       ///< OMPL motion validator from pre-grasp to grasp
+  unsigned output_metrics = quality::kAllMetrics;  ///< metrics reported for output grasps
+  EvaluatorOptions evaluator;       ///< score_metric is the ranking metric
+  /// Called on the calling thread after each batch with the fraction of the budget used.
+  std::function<void(double)> progress;
+};
+
+struct PlanResult {
+  std::vector<GraspCandidate> grasps;  ///< ranked best first, distinct, force-closure
+  long candidates_evaluated = 0;
+  long force_closure_count = 0;
+  double time_s = 0.0;
+  double first_force_closure_s = -1.0;  ///< wall time to the first force-closure candidate
+  std::string stop_reason;              ///< "max_candidates" or "time_limit"
+  std::map<std::string, long> status_counts;  ///< candidates per CandidateStatus name
+  long approach_rejected = 0;
+  Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();
+  double max_radius = 0.0;
+  std::string mass_properties_from;
+  quality::WrenchOptions wrench_options;
+};
+
+/// Pose distance used for distinctness: |p1 - p2| + rotation_weight * angle(R1^T R2).
+double poseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double rotation_weight);
+
+/// Validates options (throws std::invalid_argument naming the field).
+void validate(const PlanOptions& options);
+
+/// Plans grasps of `mesh` (object frame, metres) with `hand`.
+PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, const PlanOptions& options);
+
+}  // namespace graspsynth::planner

@@ -1,0 +1,415 @@
+// Candidate evaluation: open-hand check, closing by conservative advancement, contacts, score.
+#include "graspsynth/planner/grasp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace graspsynth::planner {
+
+SupportPlane parseSupportPlane(const std::string& text) {
+  const std::string what = "--support-plane: '" + text + "'";
+  SupportPlane plane;
+  auto parseNumber = [&](const std::string& s) {
+    size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != s.size() || !std::isfinite(v))
+      throw std::invalid_argument(what + ": '" + s + "' is not a finite number (expected e.g. z=0, -z=0.3 or nx,ny,nz,d)");
+    return v;
+  };
+  const auto eq = text.find('=');
+  if (eq != std::string::npos) {
+    std::string axis = text.substr(0, eq);
+    double sign = 1.0;
+    if (!axis.empty() && (axis[0] == '-' || axis[0] == '+')) {
+      sign = axis[0] == '-' ? -1.0 : 1.0;
+      axis = axis.substr(1);
+    }
+    Eigen::Vector3d n;
+    if (axis == "x") n = Eigen::Vector3d::UnitX();
+    else if (axis == "y") n = Eigen::Vector3d::UnitY();
+    else if (axis == "z") n = Eigen::Vector3d::UnitZ();
+    else throw std::invalid_argument(what + ": axis must be x, y or z (e.g. z=0)");
+    const double v = parseNumber(text.substr(eq + 1));
+    plane.normal = sign * n;
+    plane.offset = sign * v;
+    return plane;
+  }
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) values.push_back(parseNumber(item));
+  if (values.size() != 4)
+    throw std::invalid_argument(what + ": expected AXIS=VALUE (e.g. z=0) or nx,ny,nz,d");
+  Eigen::Vector3d n(values[0], values[1], values[2]);
+  if (n.norm() < 1e-12) throw std::invalid_argument(what + ": zero normal");
+  plane.normal = n.normalized();
+  plane.offset = values[3] / n.norm();
+  return plane;
+}
+
+const char* toString(CandidateStatus status) {
+  switch (status) {
+    case CandidateStatus::ForceClosure: return "force_closure";
+    case CandidateStatus::NotForceClosure: return "not_force_closure";
+    case CandidateStatus::OpenHandCollides: return "open_hand_collides";
+    case CandidateStatus::TooFewContacts: return "too_few_contacts";
+    case CandidateStatus::GraspCollides: return "grasp_collides";
+    case CandidateStatus::PlaneCollides: return "plane_collides";
+    case CandidateStatus::TooWide: return "too_wide";
+  }
+  return "?";
+}
+
+quality::WrenchOptions wrenchOptionsFor(const Eigen::Vector3d& com, double max_radius,
+                                        int cone_edges) {
+  quality::WrenchOptions w;
+  w.cone_edges = cone_edges;
+  w.torque_reference = com;
+  w.torque_scale = max_radius > 0 ? 1.0 / max_radius : 1.0;
+  return w;
+}
+
+std::vector<quality::Contact> toQualityContacts(const std::vector<GraspContact>& contacts) {
+  std::vector<quality::Contact> out;
+  out.reserve(contacts.size());
+  for (const GraspContact& c : contacts) {
+    quality::Contact q;
+    q.point = c.point;
+    q.normal = c.normal;
+    q.mu = c.mu;
+    q.model = c.model;
+    q.torsional_friction = c.model == quality::ContactModel::Soft ? c.torsional_friction : 0.0;
+    out.push_back(q);
+  }
+  return out;
+}
+
+double metricValue(const quality::QualityResult& r, quality::Metric m) {
+  switch (m) {
+    case quality::kForceClosure: return r.force_closure ? 1.0 : 0.0;
+    case quality::kEpsilonL1: return r.epsilon_l1;
+    case quality::kEpsilonLinf: return r.epsilon_linf;
+    case quality::kVolumeL1: return r.volume_l1;
+    case quality::kVolumeLinf: return r.volume_linf;
+    case quality::kIsotropy: return r.isotropy;
+    case quality::kSigmaMin: return r.sigma_min;
+    case quality::kDetGGt: return r.det_ggt;
+    case quality::kEpsilonSampled: return r.epsilon_sampled;
+    case quality::kTaskResistance: return r.task_resistance;
+    default: return 0.0;
+  }
+}
+
+
+namespace {
+
+bool isAncestorJoint(const Hand& hand, int joint, int link) {
+  for (int l = link; l >= 0;) {
+    const int pj = hand.links()[l].parent_joint;
+    if (pj < 0) return false;
+    if (pj == joint) return true;
+    l = hand.joints()[pj].parent_link;
+  }
+  return false;
+}
+
+// Largest distance from joint j's origin to any point of its subtree, for any configuration.
+double subtreeRadius(const Hand& hand, int j) {
+  const HandJoint& joint = hand.joints()[j];
+  const HandLink& child = hand.links()[joint.child_link];
+  double r = 0.0;
+  for (const LinkShape& s : child.shapes)
+    r = std::max(r, s.X_link_shape.translation().norm() + s.shape.boundingRadius());
+  for (size_t k = 0; k < hand.joints().size(); ++k) {
+    const HandJoint& jk = hand.joints()[k];
+    if (jk.parent_link != joint.child_link) continue;
+    double extra = 0.0;
+    if (jk.type == HandJoint::Type::Prismatic)
+      extra = std::isfinite(jk.upper - jk.lower) && jk.upper - jk.lower < 10 ? std::max(std::abs(jk.lower), std::abs(jk.upper)) : 1.0;
+    r = std::max(r, jk.X_parent_joint.translation().norm() + extra + subtreeRadius(hand, static_cast<int>(k)));
+  }
+  return r;
+}
+
+bool fixedChainToRoot(const Hand& hand, int link) {
+  for (int l = link; l > 0;) {
+    const HandJoint& j = hand.joints()[hand.links()[l].parent_joint];
+    if (j.type != HandJoint::Type::Fixed) return false;
+    l = j.parent_link;
+  }
+  return true;
+}
+
+}  // namespace
+
+GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity& object,
+                               const Eigen::Vector3d& com, double max_radius,
+                               const EvaluatorOptions& options)
+    : hand_(hand), object_(object), options_(options),
+      wrench_options_(wrenchOptionsFor(com, max_radius, options.cone_edges)) {
+  if (!(options.cone_edges >= 3))
+    throw std::invalid_argument("cone_edges: must be >= 3, got " + std::to_string(options.cone_edges));
+  const auto& joints = hand.joints();
+  const Eigen::VectorXd v_open = hand.jointValues(hand.openJoints());
+  const Eigen::VectorXd v_closed = hand.jointValues(hand.closedJoints());
+  for (int a = 0; a < hand.dof(); ++a) {
+    // Joints driven by actuated joint a: itself and (transitively) its mimics.
+    std::vector<int> driven{hand.actuated()[a].joint};
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (size_t j = 0; j < joints.size(); ++j)
+        if (joints[j].mimic_of >= 0 &&
+            std::find(driven.begin(), driven.end(), joints[j].mimic_of) != driven.end() &&
+            std::find(driven.begin(), driven.end(), static_cast<int>(j)) == driven.end()) {
+          driven.push_back(static_cast<int>(j));
+          grew = true;
+        }
+    }
+    auto makeMover = [&](const std::vector<int>& js) {
+      Mover m;
+      m.joints = js;
+      for (int j : js) {
+        m.v_open.push_back(v_open[j]);
+        m.v_closed.push_back(v_closed[j]);
+      }
+      double bound = 0.0;
+      for (size_t l = 0; l < hand.links().size(); ++l) {
+        double b = 0.0;
+        bool moves = false;
+        for (size_t i = 0; i < js.size(); ++i)
+          if (isAncestorJoint(hand, js[i], static_cast<int>(l))) {
+            moves = true;
+            const double rate = std::abs(m.v_closed[i] - m.v_open[i]);
+            b += joints[js[i]].type == HandJoint::Type::Prismatic ? rate
+                                                                   : rate * subtreeRadius(hand, js[i]);
+          }
+        if (moves) {
+          m.links.push_back(static_cast<int>(l));
+          bound = std::max(bound, b);
+        }
+      }
+      m.speed_bound = std::max(bound, 1e-9);
+      return m;
+    };
+    // Opposed prismatic pair (a parallel jaw whose second finger mimics the first): close the
+    // fingers separately, then re-centre the hand along the closing line (a compliant wrist).
+    if (driven.size() == 2) {
+      const HandJoint& ja = joints[driven[0]];
+      const HandJoint& jb = joints[driven[1]];
+      if (ja.type == HandJoint::Type::Prismatic && jb.type == HandJoint::Type::Prismatic &&
+          ja.parent_link == jb.parent_link && fixedChainToRoot(hand, ja.parent_link) &&
+          jb.mimic_of == driven[0] && std::abs(jb.multiplier) > 1e-9) {
+        const Eigen::Vector3d axis_a = ja.X_parent_joint.linear() * ja.axis;
+        const Eigen::Vector3d axis_b = jb.X_parent_joint.linear() * jb.axis;
+        if ((jb.multiplier * axis_b + axis_a).norm() < 1e-6) {
+          const auto X = hand.linkPoses(hand.openJoints());
+          Pair p;
+          p.mover_a = static_cast<int>(movers_.size());
+          p.mover_b = p.mover_a + 1;
+          p.actuated = a;
+          p.joint_a = driven[0];
+          p.joint_b = driven[1];
+          p.axis_tcp = X[ja.parent_link].linear() * axis_a;
+          movers_.push_back(makeMover({driven[0]}));
+          movers_.push_back(makeMover({driven[1]}));
+          pairs_.push_back(p);
+          continue;
+        }
+      }
+    }
+    movers_.push_back(makeMover(driven));
+  }
+}
+
+double GraspEvaluator::linkDistance(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
+                                    const Eigen::Isometry3d& X_object_tcp,
+                                    geometry::DistanceResult* nearest, int* shape) const {
+  double best = std::numeric_limits<double>::infinity();
+  const auto& shapes = hand_.links()[link].shapes;
+  for (size_t s = 0; s < shapes.size(); ++s) {
+    const Eigen::Isometry3d X = X_object_tcp * X_tcp_link[link] * shapes[s].X_link_shape;
+    const geometry::DistanceResult r = object_.distance(shapes[s].shape, X);
+    const double d = r.colliding ? std::min(r.distance, -1e-9) : r.distance;
+    if (d < best) {
+      best = d;
+      if (nearest) *nearest = r;
+      if (shape) *shape = static_cast<int>(s);
+    }
+  }
+  return best;
+}
+
+bool GraspEvaluator::planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_link,
+                                   const Eigen::Isometry3d& X_object_tcp) const {
+  if (!options_.support_plane) return false;
+  const SupportPlane& p = *options_.support_plane;
+  for (size_t l = 0; l < hand_.links().size(); ++l)
+    for (const LinkShape& s : hand_.links()[l].shapes)
+      if (lowestAlong(s, X_object_tcp * X_tcp_link[l] * s.X_link_shape, p.normal) <
+          p.offset - options_.penetration_tolerance)
+        return true;
+  return false;
+}
+
+bool GraspEvaluator::collides(const Eigen::Isometry3d& X_object_tcp,
+                              const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  const auto X = hand_.linkPoses(q);
+  if (planeViolated(X, X_object_tcp)) return true;
+  for (size_t l = 0; l < hand_.links().size(); ++l)
+    for (const LinkShape& s : hand_.links()[l].shapes)
+      if (object_.collides(s.shape, X_object_tcp * X[l] * s.X_link_shape)) return true;
+  return false;
+}
+
+quality::QualityResult GraspEvaluator::score(const std::vector<GraspContact>& contacts,
+                                             unsigned metrics) const {
+  quality::QualityOptions qo;
+  qo.metrics = metrics;
+  try {
+    return quality::evaluate(toQualityContacts(contacts), wrench_options_, qo);
+  } catch (const quality::QualityError&) {
+    return {};
+  }
+}
+
+namespace {
+
+// Outward normal of the triangle nearest to p (brute force; the fallback when a ray is degenerate).
+Eigen::Vector3d nearestTriangleNormal(const geometry::ObjectProximity& object, const Eigen::Vector3d& p) {
+  const auto& mesh = object.mesh();
+  double best = std::numeric_limits<double>::infinity();
+  int best_t = 0;
+  for (int t = 0; t < mesh.triangles.cols(); ++t) {
+    const Eigen::Vector3d a = mesh.vertices.col(mesh.triangles(0, t));
+    const Eigen::Vector3d b = mesh.vertices.col(mesh.triangles(1, t));
+    const Eigen::Vector3d c = mesh.vertices.col(mesh.triangles(2, t));
+    // Cheap proxy: distance to the plane plus distance to the centroid (exact enough to pick the
+    // face a point on the surface lies on).
+    const Eigen::Vector3d n = object.faceNormals().col(t);
+    const double d = std::abs((p - a).dot(n)) + 1e-3 * (p - (a + b + c) / 3).norm();
+    const Eigen::Vector3d e0 = b - a, e1 = c - a, vp = p - a;
+    const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1);
+    const double d20 = vp.dot(e0), d21 = vp.dot(e1), den = d00 * d11 - d01 * d01;
+    if (den <= 0) continue;
+    const double v = (d11 * d20 - d01 * d21) / den, w = (d00 * d21 - d01 * d20) / den;
+    const double outside = std::max(0.0, -v) + std::max(0.0, -w) + std::max(0.0, v + w - 1);
+    const double score = d + outside * std::sqrt(d00 + d11);
+    if (score < best) {
+      best = score;
+      best_t = t;
+    }
+  }
+  return object.faceNormals().col(best_t);
+}
+
+}  // namespace
+
+GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in,
+                                        bool check_open_hand) const {
+  GraspCandidate cand;
+  cand.X_object_tcp = X_object_tcp_in;
+  cand.pregrasp_joints = hand_.openJoints();
+  cand.grasp_joints = hand_.openJoints();
+  if (check_open_hand && collides(X_object_tcp_in, cand.pregrasp_joints)) {
+    cand.status = CandidateStatus::OpenHandCollides;
+    return cand;
+  }
+  Eigen::VectorXd v = hand_.jointValues(cand.pregrasp_joints);
+  Eigen::Isometry3d X_object_tcp = X_object_tcp_in;
+  std::vector<Eigen::Isometry3d> X;
+  for (const Mover& m : movers_) {
+    auto setT = [&](double t) {
+      for (size_t i = 0; i < m.joints.size(); ++i)
+        v[m.joints[i]] = m.v_open[i] + t * (m.v_closed[i] - m.v_open[i]);
+    };
+    double t = 0.0, t_safe = 0.0;
+    for (int it = 0; it < options_.max_closing_steps; ++it) {
+      setT(t);
+      X = hand_.linkPosesFromJoints(v);
+      double d = std::numeric_limits<double>::infinity();
+      for (int l : m.links) d = std::min(d, linkDistance(l, X, X_object_tcp, nullptr, nullptr));
+      if (d < 0) {  // overshoot (should not happen: the advancement is conservative)
+        t = t_safe;
+        break;
+      }
+      t_safe = t;
+      if (d <= options_.stop_distance || t >= 1.0) break;
+      t = std::min(1.0, t + (d - 0.5 * options_.stop_distance) / m.speed_bound);
+    }
+    setT(t);
+  }
+  // Re-centre opposed prismatic pairs: same finger positions, equal joint values (mimic holds).
+  for (const Pair& p : pairs_) {
+    const HandJoint& jb = hand_.joints()[p.joint_b];
+    const double qa = v[p.joint_a], qb = v[p.joint_b];
+    const double q = 0.5 * (qa + (qb - jb.offset) / jb.multiplier);
+    X_object_tcp = X_object_tcp * Eigen::Translation3d((qa - q) * p.axis_tcp);
+    v[p.joint_a] = q;
+    v[p.joint_b] = jb.multiplier * q + jb.offset;
+  }
+  cand.X_object_tcp = X_object_tcp;
+  for (int a = 0; a < hand_.dof(); ++a) cand.grasp_joints[a] = v[hand_.actuated()[a].joint];
+  const HandConfig& cfg = hand_.config();
+  if (cfg.max_width > 0 && hand_.dof() == 1) {
+    const ActuatedJoint& aj = hand_.actuated()[0];
+    cand.width = cfg.max_width * std::abs(cand.grasp_joints[0] - aj.closed) / std::abs(aj.open - aj.closed);
+  }
+  X = hand_.linkPosesFromJoints(v);
+  // Contacts: every contact-link shape within contact_tolerance of the surface.
+  for (size_t l = 0; l < hand_.links().size(); ++l) {
+    const HandLink& link = hand_.links()[l];
+    if (!link.contact) continue;
+    std::vector<GraspContact> mine;
+    for (const LinkShape& s : link.shapes) {
+      const Eigen::Isometry3d Xs = X_object_tcp * X[l] * s.X_link_shape;
+      const geometry::DistanceResult r = object_.distance(s.shape, Xs);
+      if (r.colliding || r.distance > options_.contact_tolerance) continue;
+      GraspContact c;
+      c.link = link.name;
+      c.point = r.p_object_on_object;
+      c.gap = r.distance;
+      c.mu = cfg.mu;
+      c.model = cfg.contact_model;
+      c.torsional_friction = cfg.contact_model == quality::ContactModel::Soft ? cfg.torsional_friction : 0.0;
+      const Eigen::Vector3d dir = r.p_object_on_object - r.p_object_on_shape;
+      bool have_normal = false;
+      if (dir.norm() > 1e-7) {
+        const auto hit = object_.raycast(r.p_object_on_shape, dir, dir.norm() + 1e-4);
+        if (hit) {
+          c.normal = hit->n_object_hit;
+          have_normal = true;
+        }
+      }
+      if (!have_normal) c.normal = nearestTriangleNormal(object_, c.point);
+      bool merged = false;
+      for (const GraspContact& o : mine)
+        merged = merged || (o.point - c.point).norm() < options_.merge_distance;
+      if (!merged) mine.push_back(c);
+    }
+    cand.contacts.insert(cand.contacts.end(), mine.begin(), mine.end());
+  }
+  if (cand.contacts.size() < 2) {
+    cand.status = CandidateStatus::TooFewContacts;
+    return cand;
+  }
+  if (collides(X_object_tcp, cand.grasp_joints)) {
+    cand.status = planeViolated(X, X_object_tcp) ? CandidateStatus::PlaneCollides
+                                                 : CandidateStatus::GraspCollides;
+    return cand;
+  }
+  cand.quality = score(cand.contacts, options_.metrics | options_.score_metric | quality::kForceClosure);
+  cand.score = metricValue(cand.quality, options_.score_metric);
+  cand.status = cand.quality.force_closure ? CandidateStatus::ForceClosure
+                                           : CandidateStatus::NotForceClosure;
+  return cand;
+}
+
+}  // namespace graspsynth::planner

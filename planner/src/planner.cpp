@@ -1,0 +1,376 @@
+// The OMPL grasp search (see planner.hpp for the design and the determinism contract).
+#include "graspsynth/planner/planner.hpp"
+
+#include "graspsynth/geometry/mass_properties.hpp"
+#include "graspsynth/geometry/sampling.hpp"
+
+#include <ompl/base/DiscreteMotionValidator.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE3StateSpace.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+
+namespace graspsynth::planner {
+namespace ob = ompl::base;
+
+double poseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double w) {
+  const Eigen::AngleAxisd d(a.linear().transpose() * b.linear());
+  return (a.translation() - b.translation()).norm() + w * std::abs(d.angle());
+}
+
+void validate(const PlanOptions& o) {
+  auto fail = [](const std::string& m) { throw std::invalid_argument(m); };
+  if (o.num_grasps < 1) fail("--num-grasps: must be >= 1, got " + std::to_string(o.num_grasps));
+  if (!std::isfinite(o.time_limit)) fail("--time-limit: must be finite");
+  if (o.max_candidates < 1) fail("--max-candidates: must be >= 1, got " + std::to_string(o.max_candidates));
+  if (o.threads < 1 || o.threads > 256) fail("--threads: must be 1..256, got " + std::to_string(o.threads));
+  if (o.batch_size < 1) fail("batch_size: must be >= 1");
+  if (o.round_batches < 1) fail("round_batches: must be >= 1");
+  if (!(o.refine_fraction >= 0 && o.refine_fraction <= 1)) fail("refine_fraction: must be in [0, 1]");
+  if (!(o.min_pose_distance >= 0)) fail("--min-distance: must be >= 0");
+  if (o.surface_samples < 1) fail("surface_samples: must be >= 1");
+  if (o.evaluator.cone_edges < 3) fail("--cone-edges: must be >= 3, got " + std::to_string(o.evaluator.cone_edges));
+}
+
+namespace {
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+struct SearchContext {
+  const Hand& hand;
+  const geometry::ObjectProximity& object;
+  const geometry::SurfaceSamples& pool;
+  const PlanOptions& options;
+};
+
+Eigen::Isometry3d statePose(const ob::State* s) {
+  const auto* se3 = s->as<ob::CompoundState>()->as<ob::SE3StateSpace::StateType>(0);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(se3->getX(), se3->getY(), se3->getZ());
+  const auto& r = se3->rotation();
+  X.linear() = Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
+  return X;
+}
+
+Eigen::VectorXd stateJoints(const ob::State* s, int dof) {
+  const auto* rv = s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(1);
+  Eigen::VectorXd q(dof);
+  for (int i = 0; i < dof; ++i) q[i] = rv->values[i];
+  return q;
+}
+
+void setState(ob::State* s, const Eigen::Isometry3d& X, const Eigen::VectorXd& q) {
+  auto* se3 = s->as<ob::CompoundState>()->as<ob::SE3StateSpace::StateType>(0);
+  se3->setXYZ(X.translation().x(), X.translation().y(), X.translation().z());
+  const Eigen::Quaterniond quat(X.linear());
+  se3->rotation().x = quat.x();
+  se3->rotation().y = quat.y();
+  se3->rotation().z = quat.z();
+  se3->rotation().w = quat.w();
+  auto* rv = s->as<ob::CompoundState>()->as<ob::RealVectorStateSpace::StateType>(1);
+  for (int i = 0; i < q.size(); ++i) rv->values[i] = q[i];
+}
+
+// Rotation R_object_tcp with R * approach_axis = a and R * closing_axis = u (a, u unit, a.u = 0).
+Eigen::Matrix3d frameFrom(const Eigen::Vector3d& a, const Eigen::Vector3d& u, const HandConfig& c) {
+  Eigen::Matrix3d W, T;
+  W << a, u, a.cross(u);
+  T << c.approach_axis, c.closing_axis, c.approach_axis.cross(c.closing_axis);
+  return W * T.transpose();
+}
+
+void orthonormalBasis(const Eigen::Vector3d& n, Eigen::Vector3d& e1, Eigen::Vector3d& e2) {
+  const Eigen::Vector3d a = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  e1 = (a - a.dot(n) * n).normalized();
+  e2 = n.cross(e1);
+}
+
+// Surface-guided sampler of open-hand grasp states: approach along the inward normal of a pool
+// point with uniform roll and standoff; antipodal (parallel jaws): the jaw centred between the
+// point and the opposite surface hit by a ray along the inward normal.
+class SurfaceGraspSampler : public ob::StateSampler {
+ public:
+  SurfaceGraspSampler(const ob::StateSpace* space, const SearchContext& ctx, std::uint32_t seed)
+      : ob::StateSampler(space), ctx_(ctx), open_(ctx.hand.openJoints()) {
+    rng_.setLocalSeed(seed);
+  }
+
+  void sampleUniform(ob::State* state) override {
+    const HandConfig& c = ctx_.hand.config();
+    const int idx = rng_.uniformInt(0, static_cast<int>(ctx_.pool.points.cols()) - 1);
+    const Eigen::Vector3d p = ctx_.pool.points.col(idx);
+    const Eigen::Vector3d n = ctx_.pool.normals.col(idx);
+    const double roll = rng_.uniformReal(0, 2 * M_PI);
+    const double standoff = rng_.uniformReal(c.standoff_min, c.standoff_max);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    if (c.antipodal && c.max_width > 0 && rng_.uniform01() < 0.85) {
+      const auto hit = ctx_.object.raycast(p - 1e-6 * n, -n, c.max_width);
+      if (hit && hit->distance > 1e-4 && hit->distance < 0.97 * c.max_width) {
+        const Eigen::Vector3d centre = 0.5 * (p + hit->p_object_hit);
+        Eigen::Vector3d u = -n, e1, e2;
+        orthonormalBasis(u, e1, e2);
+        const Eigen::Vector3d a = std::cos(roll) * e1 + std::sin(roll) * e2;
+        if (rng_.uniform01() < 0.5) u = -u;
+        X.linear() = frameFrom(a, u, c);
+        X.translation() = centre - standoff * a;
+        setState(state, X, open_);
+        return;
+      }
+    }
+    const Eigen::Vector3d a = -n;
+    Eigen::Vector3d e1, e2;
+    orthonormalBasis(a, e1, e2);
+    const Eigen::Vector3d u = std::cos(roll) * e1 + std::sin(roll) * e2;
+    X.linear() = frameFrom(a, u, c);
+    X.translation() = p - standoff * a;
+    setState(state, X, open_);
+  }
+
+  // Perturbs the pose of `near`: translation in a ball of radius `distance`, rotation by at most
+  // distance / rotation_weight about a random axis; joints open.
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    Eigen::Isometry3d X = statePose(near);
+    Eigen::Vector3d d;
+    do {
+      d = Eigen::Vector3d(rng_.uniformReal(-1, 1), rng_.uniformReal(-1, 1), rng_.uniformReal(-1, 1));
+    } while (d.squaredNorm() > 1.0);
+    Eigen::Vector3d axis(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
+    if (axis.norm() < 1e-12) axis = Eigen::Vector3d::UnitZ();
+    const double angle = rng_.uniformReal(-1, 1) * distance / ctx_.options.rotation_weight;
+    X.translation() += distance * d;
+    X.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix() * X.linear();
+    setState(state, X, open_);
+  }
+
+  void sampleGaussian(ob::State* state, const ob::State* mean, double stddev) override {
+    Eigen::Isometry3d X = statePose(mean);
+    X.translation() += stddev * Eigen::Vector3d(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
+    const Eigen::Vector3d w = stddev / ctx_.options.rotation_weight *
+                              Eigen::Vector3d(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
+    if (w.norm() > 0) X.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix() * X.linear();
+    setState(state, X, open_);
+  }
+
+  ompl::RNG& rng() { return rng_; }
+
+ private:
+  const SearchContext& ctx_;
+  Eigen::VectorXd open_;
+};
+
+struct Found {
+  GraspCandidate cand;
+  long index = 0;
+  double time_s = 0;
+};
+
+struct BatchResult {
+  long evaluated = 0;
+  std::vector<Found> fc;
+  std::map<std::string, long> counts;
+};
+
+}  // namespace
+
+PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, const PlanOptions& options) {
+  validate(options);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+
+  PlanResult result;
+  const geometry::MassProperties mass = geometry::computeMassProperties(mesh);
+  result.center_of_mass = mass.center_of_mass;
+  result.max_radius = mass.max_radius;
+  result.mass_properties_from = mass.from;
+  const geometry::ObjectProximity object(mesh);
+  const GraspEvaluator evaluator(hand, object, mass.center_of_mass, mass.max_radius, options.evaluator);
+  result.wrench_options = evaluator.wrenchOptions();
+
+  geometry::SamplingOptions so;
+  so.count = options.surface_samples;
+  so.seed = splitmix64(options.seed ^ 0x5A17ull);
+  const geometry::SurfaceSamples pool = geometry::sampleSurface(mesh, so);
+  const SearchContext ctx{hand, object, pool, options};
+
+  // OMPL configuration space: SE(3) x R^n.
+  const auto [lo, hi] = geometry::boundingBox(mesh);
+  const double margin = hand.reach() + hand.config().pregrasp_distance + 0.05;
+  auto se3 = std::make_shared<ob::SE3StateSpace>();
+  ob::RealVectorBounds pb(3);
+  for (int i = 0; i < 3; ++i) {
+    pb.setLow(i, lo[i] - margin);
+    pb.setHigh(i, hi[i] + margin);
+  }
+  se3->setBounds(pb);
+  auto rn = std::make_shared<ob::RealVectorStateSpace>(hand.dof());
+  ob::RealVectorBounds jb(hand.dof());
+  const Eigen::VectorXd jl = hand.actuatedLower(), ju = hand.actuatedUpper();
+  for (int i = 0; i < hand.dof(); ++i) {
+    jb.setLow(i, jl[i]);
+    jb.setHigh(i, ju[i]);
+  }
+  rn->setBounds(jb);
+  auto space = std::make_shared<ob::CompoundStateSpace>();
+  space->addSubspace(se3, 1.0);
+  space->addSubspace(rn, 1.0);
+  space->lock();
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  const int dof = hand.dof();
+  si->setStateValidityChecker([&evaluator, dof](const ob::State* s) {
+    return !evaluator.collides(statePose(s), stateJoints(s, dof));
+  });
+  si->setMotionValidator(std::make_shared<ob::DiscreteMotionValidator>(si));
+  // About 2 mm between motion checks.
+  si->setStateValidityCheckingResolution(std::min(0.5, 0.002 / std::max(1e-6, space->getMaximumExtent())));
+  si->setup();
+
+  std::vector<Found> found;
+  std::vector<Eigen::Isometry3d> elites;
+  long next_batch = 0;
+  bool time_up = false;
+  const long B = options.batch_size;
+  const long total_batches = (options.max_candidates + B - 1) / B;
+  while (next_batch < total_batches && !time_up) {
+    const long first = next_batch;
+    const long count = std::min<long>(options.round_batches, total_batches - first);
+    std::vector<BatchResult> batches(count);
+    std::vector<char> done(count, 0);
+    std::atomic<long> cursor{0};
+    const std::vector<Eigen::Isometry3d> elite_snapshot = elites;
+    auto worker = [&] {
+      ompl::base::State* state = space->allocState();
+      ompl::base::State* elite_state = space->allocState();
+      for (;;) {
+        const long i = cursor.fetch_add(1);
+        if (i >= count) break;
+        if (options.time_limit > 0 && elapsed() >= options.time_limit) break;
+        const long b = first + i;
+        const long n = std::min(B, options.max_candidates - b * B);
+        SurfaceGraspSampler sampler(space.get(), ctx,
+                                    static_cast<std::uint32_t>(splitmix64(options.seed * 0x100000001B3ull + b) >> 32));
+        BatchResult& br = batches[i];
+        for (long k = 0; k < n; ++k) {
+          const bool refine = !elite_snapshot.empty() && sampler.rng().uniform01() < options.refine_fraction;
+          if (refine) {
+            const int e = sampler.rng().uniformInt(0, static_cast<int>(elite_snapshot.size()) - 1);
+            setState(elite_state, elite_snapshot[e], hand.openJoints());
+            sampler.sampleUniformNear(state, elite_state, options.refine_distance);
+          } else {
+            sampler.sampleUniform(state);
+          }
+          ++br.evaluated;
+          if (!si->isValid(state)) {
+            ++br.counts[toString(CandidateStatus::OpenHandCollides)];
+            continue;
+          }
+          GraspCandidate c = evaluator.evaluate(statePose(state), false);
+          ++br.counts[toString(c.status)];
+          if (c.forceClosure()) br.fc.push_back({std::move(c), b * B + k, elapsed()});
+        }
+        done[i] = 1;
+      }
+      space->freeState(state);
+      space->freeState(elite_state);
+    };
+    std::vector<std::thread> pool_threads;
+    for (int t = 1; t < options.threads; ++t) pool_threads.emplace_back(worker);
+    worker();
+    for (auto& t : pool_threads) t.join();
+    // Merge the completed prefix of batches, in batch order.
+    long k = 0;
+    while (k < count && done[k]) ++k;
+    for (long i = 0; i < k; ++i) {
+      result.candidates_evaluated += batches[i].evaluated;
+      for (const auto& [name, c] : batches[i].counts) result.status_counts[name] += c;
+      for (Found& f : batches[i].fc) {
+        if (result.first_force_closure_s < 0 || f.time_s < result.first_force_closure_s)
+          result.first_force_closure_s = f.time_s;
+        found.push_back(std::move(f));
+      }
+    }
+    next_batch = first + k;
+    if (k < count) time_up = true;
+    // Elites: the best distinct force-closure grasps so far (deterministic order).
+    std::vector<const Found*> order;
+    for (const Found& f : found) order.push_back(&f);
+    std::sort(order.begin(), order.end(), [](const Found* a, const Found* b) {
+      return a->cand.score != b->cand.score ? a->cand.score > b->cand.score : a->index < b->index;
+    });
+    elites.clear();
+    for (const Found* f : order) {
+      if (static_cast<int>(elites.size()) >= options.elite_count) break;
+      bool distinct = true;
+      for (const auto& e : elites)
+        distinct = distinct && poseDistance(e, f->cand.X_object_tcp, options.rotation_weight) >= options.min_pose_distance;
+      if (distinct) elites.push_back(f->cand.X_object_tcp);
+    }
+    if (options.progress) {
+      double frac = static_cast<double>(next_batch) / static_cast<double>(total_batches);
+      if (options.time_limit > 0) frac = std::max(frac, elapsed() / options.time_limit);
+      options.progress(std::min(1.0, frac));
+    }
+  }
+  result.stop_reason = next_batch >= total_batches ? "max_candidates" : "time_limit";
+  result.force_closure_count = static_cast<long>(found.size());
+
+  // Final selection: best first, distinct, approach pre-grasp -> grasp collision-free.
+  std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) {
+    return a.cand.score != b.cand.score ? a.cand.score > b.cand.score : a.index < b.index;
+  });
+  ob::State* pre = space->allocState();
+  ob::State* at = space->allocState();
+  const Eigen::Vector3d approach = hand.config().approach_axis;
+  for (Found& f : found) {
+    if (static_cast<int>(result.grasps.size()) >= options.num_grasps) break;
+    bool distinct = true;
+    for (const auto& g : result.grasps)
+      distinct = distinct && poseDistance(g.X_object_tcp, f.cand.X_object_tcp, options.rotation_weight) >= options.min_pose_distance;
+    if (!distinct) continue;
+    if (options.check_approach) {
+      const Eigen::Isometry3d X_pre =
+          f.cand.X_object_tcp * Eigen::Translation3d(-hand.config().pregrasp_distance * approach);
+      setState(pre, X_pre, f.cand.pregrasp_joints);
+      setState(at, f.cand.X_object_tcp, f.cand.pregrasp_joints);
+      if (!si->isValid(pre) || !si->checkMotion(pre, at)) {
+        ++result.approach_rejected;
+        continue;
+      }
+    }
+    GraspCandidate g = std::move(f.cand);
+    // volume_linf enumerates the Minkowski sum with Qhull: (wrenches per contact + 1)^contacts
+    // points. Skipped beyond 3 contacts (seconds per grasp otherwise); a note says so.
+    unsigned metrics = options.output_metrics | quality::kForceClosure | options.evaluator.score_metric;
+    const bool skip_linf_volume = g.contacts.size() > 3 && options.evaluator.score_metric != quality::kVolumeLinf;
+    if (skip_linf_volume) metrics &= ~static_cast<unsigned>(quality::kVolumeLinf);
+    g.quality = evaluator.score(g.contacts, metrics);
+    if (skip_linf_volume && (options.output_metrics & quality::kVolumeLinf))
+      g.quality.notes.push_back("volume_linf skipped by the planner: " + std::to_string(g.contacts.size()) +
+                                " contacts (Minkowski enumeration too large)");
+    g.score = metricValue(g.quality, options.evaluator.score_metric);
+    result.grasps.push_back(std::move(g));
+  }
+  space->freeState(pre);
+  space->freeState(at);
+  result.time_s = elapsed();
+  return result;
+}
+
+}  // namespace graspsynth::planner
