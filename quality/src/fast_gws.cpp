@@ -14,7 +14,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <unordered_set>
 #include <vector>
 
 namespace graspsynth::quality {
@@ -142,7 +141,7 @@ class InnerPolytope {
     }
     for (int i = 0; i <= D; ++i) {
       pts_.push_back(C.col(chosen[i]));
-      keys_.insert(ckeys[chosen[i]]);
+      keys_.push_back(ckeys[chosen[i]]);
     }
     interior_.setZero();
     for (int i = 0; i <= D; ++i) interior_ += pts_[i];
@@ -178,14 +177,17 @@ class InnerPolytope {
 
   const Facet& facet(int f) const { return facets_[f]; }
   int facetCount() const { return static_cast<int>(facets_.size()); }
-  bool hasKey(std::uint64_t key) const { return keys_.count(key) > 0; }
+  bool hasKey(std::uint64_t key) const {
+    return std::find(keys_.begin(), keys_.end(), key) != keys_.end();
+  }
   double eps() const { return eps_; }
 
   // Adds point p, which the live facet `seen` sees strictly. Beneath-beyond update.
   void addPoint(const Vec<D>& p, std::uint64_t key, int seen) {
     const int pi = static_cast<int>(pts_.size());
+    if (pi >= 65535) throw Inconsistent{};  // ridge keys pack vertex indices in 16 bits
     pts_.push_back(p);
-    keys_.insert(key);
+    keys_.push_back(key);
     // Visible facets: flood from `seen`.
     visible_.clear();
     stack_.clear();
@@ -222,7 +224,7 @@ class InnerPolytope {
           if (u != s) nf.v[t++] = facets_[f].v[u];
         nf.v[D - 1] = pi;
         nf.nb[D - 1] = g;
-        makeFacet(nf);
+        makeFacetFromRidge(nf, facets_[f], facets_[g], p);
         const int id = static_cast<int>(facets_.size());
         // Point g's back-reference from f to the new facet.
         bool found = false;
@@ -236,14 +238,16 @@ class InnerPolytope {
         if (!found) throw Inconsistent{};
         facets_.push_back(nf);
         for (int u = 0; u < D - 1; ++u) {
-          Ridge r;
-          r.facet = id;
-          r.slot = u;
+          // Key: the ridge's other D-2 vertex indices, sorted, packed 16 bits each.
+          std::array<int, (D > 2 ? D - 2 : 1)> k{};
           int w = 0;
           for (int z = 0; z < D - 1; ++z)
-            if (z != u) r.key[w++] = nf.v[z];
-          std::sort(r.key.begin(), r.key.begin() + (D - 2));
-          ridges_.push_back(r);
+            if (z != u) k[w++] = nf.v[z];
+          for (int a = 1; a < D - 2; ++a)  // insertion sort of D-2 <= 4 indices
+            for (int c = a; c > 0 && k[c - 1] > k[c]; --c) std::swap(k[c - 1], k[c]);
+          std::uint64_t key = 0;
+          for (int z = 0; z < D - 2; ++z) key = (key << 16) | static_cast<std::uint64_t>(k[z]);
+          ridges_.push_back({key, id, u});
         }
       }
     }
@@ -266,7 +270,7 @@ class InnerPolytope {
 
  private:
   struct Ridge {
-    std::array<int, (D > 2 ? D - 2 : 1)> key{};
+    std::uint64_t key;
     int facet;
     int slot;
   };
@@ -295,13 +299,39 @@ class InnerPolytope {
     f.alive = true;
   }
 
+  // The new facet through a horizon ridge and p: its normal lies in the plane of the normals of
+  // the visible facet and the hidden facet that share that ridge (both are orthogonal to the
+  // ridge), and is orthogonal to p - ridge vertex. Falls back to the full computation when that
+  // combination is ill-conditioned.
+  void makeFacetFromRidge(Facet& f, const Facet& vis, const Facet& hid, const Vec<D>& p) const {
+    const Vec<D>& r0 = pts_[f.v[0]];
+    const Vec<D> d = p - r0;
+    const double dv = vis.n.dot(d);
+    const double dh = hid.n.dot(d);
+    Vec<D> n = dv * hid.n - dh * vis.n;
+    const double len = n.norm();
+    if (!(len > 1e-6 * (std::abs(dv) + std::abs(dh)))) {
+      makeFacet(f);
+      return;
+    }
+    n /= len;
+    double b = n.dot(r0);
+    if (n.dot(interior_) > b) {
+      n = -n;
+      b = -b;
+    }
+    f.n = n;
+    f.b = b;
+    f.alive = true;
+  }
+
   void push(int f) {
     heap_.emplace_back(facets_[f].b, f);
     std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
   }
 
   std::vector<Vec<D>, Eigen::aligned_allocator<Vec<D>>> pts_;
-  std::unordered_set<std::uint64_t> keys_;
+  std::vector<std::uint64_t> keys_;  // few vertices: a linear scan beats hashing
   std::vector<Facet, Eigen::aligned_allocator<Facet>> facets_;
   std::vector<std::pair<double, int>> heap_;
   std::vector<int> visible_, stack_;
