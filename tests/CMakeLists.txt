@@ -14,6 +14,7 @@ endfunction()
 graspsynth_add_test(test_wrench SOURCES test_wrench.cpp LIBS graspsynth::quality)
 graspsynth_add_test(test_gws SOURCES test_gws.cpp LIBS graspsynth::quality)
 graspsynth_add_test(test_qhull SOURCES test_qhull.cpp LIBS graspsynth::quality)
+graspsynth_add_test(test_cross_check SOURCES test_cross_check.cpp LIBS graspsynth::quality)
 graspsynth_add_test(test_geometry SOURCES test_geometry.cpp LIBS graspsynth::geometry)
 graspsynth_add_test(test_proximity SOURCES test_proximity.cpp LIBS graspsynth::geometry)
 graspsynth_add_test(test_inspect_cli SOURCES test_inspect_cli.cpp
