@@ -1,6 +1,7 @@
 // The Qhull reference path alone (quality/src/qhull_gws.cpp): closed-form polytopes, flat and
 // degenerate sets, Minkowski sums, task resistance, and facet invariants on seeded random sets.
 #include "graspsynth/quality/gws.hpp"
+#include "polytopes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,23 +14,10 @@
 #include <vector>
 
 namespace q = graspsynth::quality;
+using graspsynth::testing::crossPolytope;
+using graspsynth::testing::hypercube;
 
 namespace {
-
-// {+e_i, -e_i}, i = 1..dim.
-Eigen::MatrixXd crossPolytope(int dim) {
-  Eigen::MatrixXd points(dim, 2 * dim);
-  points << Eigen::MatrixXd::Identity(dim, dim), -Eigen::MatrixXd::Identity(dim, dim);
-  return points;
-}
-
-// The 2^dim vertices of [-1, 1]^dim.
-Eigen::MatrixXd cube(int dim) {
-  Eigen::MatrixXd points(dim, 1 << dim);
-  for (int j = 0; j < (1 << dim); ++j)
-    for (int i = 0; i < dim; ++i) points(i, j) = (j >> i) & 1 ? 1.0 : -1.0;
-  return points;
-}
 
 // A wrench set with one contact per group of columns.
 q::WrenchSet wrenchSet(const Eigen::MatrixXd& wrenches, std::vector<int> contact_begin) {
@@ -67,7 +55,7 @@ TEST(QhullFacets, CrossPolytope6D) {
 }
 
 TEST(QhullFacets, Cube6D) {
-  const Eigen::MatrixXd points = cube(6);
+  const Eigen::MatrixXd points = hypercube(6);
   const q::HullFacets facets = q::qhullFacets(points);
   ASSERT_FALSE(facets.flat);
   for (Eigen::Index i = 0; i < facets.offsets.size(); ++i) {
@@ -118,7 +106,7 @@ TEST(QhullFacets, FlatSetsAreNotForceClosureAndSilent) {
   testing::internal::CaptureStderr();
   testing::internal::CaptureStdout();
   // All wrenches in the hyperplane w_5 = 0.
-  Eigen::MatrixXd hyperplane = cube(6);
+  Eigen::MatrixXd hyperplane = hypercube(6);
   hyperplane.row(5).setZero();
   // Fewer than dim + 1 points.
   const Eigen::MatrixXd few = crossPolytope(6).leftCols(6);
@@ -130,7 +118,7 @@ TEST(QhullFacets, FlatSetsAreNotForceClosureAndSilent) {
   const Eigen::MatrixXd same = Eigen::MatrixXd::Ones(6, 10);
   const Eigen::MatrixXd empty = Eigen::MatrixXd::Zero(6, 0);
   // Nearly flat: thickness 1e-13 relative.
-  Eigen::MatrixXd thin = cube(6);
+  Eigen::MatrixXd thin = hypercube(6);
   thin.row(2) *= 1e-13;
   for (const Eigen::MatrixXd* points :
        std::vector<const Eigen::MatrixXd*>{&hyperplane, &few, &antipodal, &same, &empty, &thin}) {
@@ -246,7 +234,7 @@ TEST(MinkowskiLinf, TooManyPointsIsBadInput) {
 }
 
 TEST(TaskResistance, FullDimensional) {
-  const Eigen::MatrixXd box = cube(6);
+  const Eigen::MatrixXd box = hypercube(6);
   for (int i = 0; i < 6; ++i) {
     EXPECT_NEAR(q::taskResistanceQhull(box, Eigen::VectorXd::Unit(6, i)), 1.0, 1e-12);
     EXPECT_NEAR(q::taskResistanceQhull(box, -Eigen::VectorXd::Unit(6, i)), 1.0, 1e-12);
