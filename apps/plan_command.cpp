@@ -31,6 +31,7 @@ struct PlanCli {
   std::string out;
   std::string format = "json";
   std::string metric = "epsilon_l1";
+  std::string output_metrics;
   std::string support_plane;
   int num_grasps = 10;
   double time_limit = 2.0;
@@ -59,6 +60,7 @@ int runPlan(const PlanCli& cli) {
     throw std::invalid_argument("--metric: task_resistance needs a task wrench; not supported by plan");
   options.evaluator.score_metric = static_cast<quality::Metric>(metric);
   options.evaluator.metrics = quality::kForceClosure | metric;
+  if (!cli.output_metrics.empty()) options.output_metrics = quality::parseMetrics(cli.output_metrics);
   if (cli.format != "json" && cli.format != "table")
     throw std::invalid_argument("--format: expected json or table, got '" + cli.format + "'");
   planner::OutputInfo info;
@@ -129,6 +131,8 @@ void addPlanCommand(CLI::App& app, Runner& runner) {
   sub->add_option("--out", cli->out, "output file, written atomically (default stdout)");
   sub->add_option("--format", cli->format, "json (default) or table");
   sub->add_option("--metric", cli->metric, "ranking metric (default epsilon_l1)");
+  sub->add_option("--output-metrics", cli->output_metrics,
+                  "metrics reported per grasp (default all but volume_linf; 'all' for every one)");
   sub->add_option("--num-grasps", cli->num_grasps, "grasps to output (default 10)");
   sub->add_option("--time-limit", cli->time_limit, "search budget in seconds, <= 0: none (default 2)");
   sub->add_option("--max-candidates", cli->max_candidates, "candidate budget (default 20000)");

@@ -23,3 +23,6 @@ add_dependencies(test_inspect_cli graspsynth)
 graspsynth_add_test(test_cli_quality SOURCES test_cli_quality.cpp
   LIBS graspsynth::quality nlohmann_json::nlohmann_json)
 add_dependencies(test_cli_quality graspsynth)
+graspsynth_add_test(test_planner SOURCES test_planner.cpp
+  LIBS graspsynth::planner nlohmann_json::nlohmann_json)
+add_dependencies(test_planner graspsynth)

@@ -11,6 +11,7 @@
 #include "builtin_hands.hpp"
 
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace graspsynth::planner {
@@ -64,6 +65,7 @@ const char* kParallelJawConfig = R"({
 
 std::string threeFingerUrdf() {
   std::ostringstream u;
+  u << std::setprecision(17);
   u << R"(<?xml version="1.0"?>
 <robot name="three_finger">
   <link name="palm">

@@ -381,7 +381,24 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
       c.torsional_friction = cfg.contact_model == quality::ContactModel::Soft ? cfg.torsional_friction : 0.0;
       const Eigen::Vector3d dir = r.p_object_on_object - r.p_object_on_shape;
       bool have_normal = false;
+      // Pad patch centre: where the line from the shape centre along the contact direction
+      // meets the surface, when that point is also within the tolerance of the pad (flat pads
+      // on flat faces: FCL's nearest point is an arbitrary point of the touching patch).
       if (dir.norm() > 1e-7) {
+        const Eigen::Vector3d u = dir.normalized();
+        const Eigen::Vector3d centre = Xs.translation();
+        const double extent = -lowestAlong(s, Xs, -u) - u.dot(centre);
+        const auto hit = object_.raycast(centre, u, extent + options_.contact_tolerance + 1e-4);
+        if (hit && hit->n_object_hit.dot(u) < -0.5) {
+          const double gap = hit->distance - extent;
+          if (gap >= -1e-6 && gap <= options_.contact_tolerance) {
+            c.point = hit->p_object_hit;
+            c.normal = hit->n_object_hit;
+            have_normal = true;
+          }
+        }
+      }
+      if (!have_normal && dir.norm() > 1e-7) {
         const auto hit = object_.raycast(r.p_object_on_shape, dir, dir.norm() + 1e-4);
         if (hit) {
           c.normal = hit->n_object_hit;

@@ -102,13 +102,15 @@ std::string graspsToJson(const Hand& hand, const PlanOptions& options, const Pla
   run["contact_tolerance"] = options.evaluator.contact_tolerance;
   run["support_plane"] = info.support_plane ? ordered_json(*info.support_plane) : ordered_json(nullptr);
   run["time_s"] = result.time_s;
+  run["search_time_s"] = result.search_time_s;
   run["candidates_evaluated"] = result.candidates_evaluated;
   run["force_closure_candidates"] = result.force_closure_count;
   run["force_closure_rate"] = result.candidates_evaluated > 0
                                   ? static_cast<double>(result.force_closure_count) /
                                         static_cast<double>(result.candidates_evaluated)
                                   : 0.0;
-  run["candidates_per_second"] = result.time_s > 0 ? result.candidates_evaluated / result.time_s : 0.0;
+  run["candidates_per_second"] =
+      result.search_time_s > 0 ? result.candidates_evaluated / result.search_time_s : 0.0;
   run["first_force_closure_s"] = result.first_force_closure_s >= 0 ? ordered_json(result.first_force_closure_s) : ordered_json(nullptr);
   run["stop_reason"] = result.stop_reason;
   run["approach_rejected"] = result.approach_rejected;

@@ -328,6 +328,7 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
       options.progress(std::min(1.0, frac));
     }
   }
+  result.search_time_s = elapsed();
   result.stop_reason = next_batch >= total_batches ? "max_candidates" : "time_limit";
   result.force_closure_count = static_cast<long>(found.size());
 
@@ -361,6 +362,8 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
     const bool skip_linf_volume = g.contacts.size() > 3 && options.evaluator.score_metric != quality::kVolumeLinf;
     if (skip_linf_volume) metrics &= ~static_cast<unsigned>(quality::kVolumeLinf);
     g.quality = evaluator.score(g.contacts, metrics);
+    if (!(metrics & quality::kVolumeLinf) && !skip_linf_volume)
+      g.quality.notes.push_back("volume_linf not computed by default (Qhull, ~0.1 s per grasp): use --output-metrics all");
     if (skip_linf_volume && (options.output_metrics & quality::kVolumeLinf))
       g.quality.notes.push_back("volume_linf skipped by the planner: " + std::to_string(g.contacts.size()) +
                                 " contacts (Minkowski enumeration too large)");

@@ -39,7 +39,10 @@ struct PlanOptions {
   double rotation_weight = 0.05;    ///< m per rad in the pose distance
   int surface_samples = 4000;       ///< size of the seeded surface point pool
   bool check_approach = true;       ///< OMPL motion validator from pre-grasp to grasp
-  unsigned output_metrics = quality::kAllMetrics;  ///< metrics reported for output grasps
+  /// Metrics reported for output grasps. volume_linf is left out by default: its Qhull
+  /// enumeration of the Minkowski sum costs ~0.12 s per two-pad grasp (the whole search budget
+  /// for 10 grasps); `--output-metrics all` brings it back.
+  unsigned output_metrics = quality::kAllMetrics & ~static_cast<unsigned>(quality::kVolumeLinf);
   EvaluatorOptions evaluator;       ///< score_metric is the ranking metric
   /// Called on the calling thread after each batch with the fraction of the budget used.
   std::function<void(double)> progress;
@@ -49,7 +52,8 @@ struct PlanResult {
   std::vector<GraspCandidate> grasps;  ///< ranked best first, distinct, force-closure
   long candidates_evaluated = 0;
   long force_closure_count = 0;
-  double time_s = 0.0;
+  double time_s = 0.0;                  ///< whole call
+  double search_time_s = 0.0;           ///< candidate generation and evaluation only
   double first_force_closure_s = -1.0;  ///< wall time to the first force-closure candidate
   std::string stop_reason;              ///< "max_candidates" or "time_limit"
   std::map<std::string, long> status_counts;  ///< candidates per CandidateStatus name

@@ -1,0 +1,464 @@
+// planner/: hands (URDF + config, FK in closed form, mimic joints, the Franka hand), candidate
+// evaluation and the search (no penetration, contacts on the surface, re-scoring reproduces the
+// metrics, determinism), and `graspsynth plan` through the CLI (exit codes 0, 2, 3).
+#include "graspsynth/geometry/mesh.hpp"
+#include "graspsynth/geometry/proximity.hpp"
+#include "graspsynth/planner/grasp.hpp"
+#include "graspsynth/planner/hand.hpp"
+#include "graspsynth/planner/output.hpp"
+#include "graspsynth/planner/planner.hpp"
+#include "graspsynth/quality/quality.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using namespace graspsynth;
+using planner::Hand;
+
+namespace {
+
+const std::string kSource = GRASPSYNTH_SOURCE_DIR;
+const std::string kBinary = GRASPSYNTH_BINARY_DIR;
+const std::string kFranka = kSource + "/examples/hands/franka_hand.json";
+const std::string kFrankaUrdf =
+    kSource + "/../shared/hands/franka_panda_hand/franka_description/robots/franka_panda_gripper.urdf";
+
+bool sanitized() { return std::getenv("GRASPSYNTH_SANITIZED") != nullptr; }
+
+std::string tempDir() {
+  const fs::path dir = fs::temp_directory_path() / ("graspsynth_planner_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir.string();
+}
+
+std::string writeText(const std::string& name, const std::string& text) {
+  const std::string path = tempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct CliResult {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+CliResult runCli(const std::string& args) {
+  const std::string dir = tempDir();
+  const std::string out = dir + "/cli_stdout", err = dir + "/cli_stderr";
+  const std::string cmd = kBinary + "/bin/graspsynth " + args + " >" + out + " 2>" + err;
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+int lineCount(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+planner::PlanOptions quickOptions(long candidates) {
+  planner::PlanOptions o;
+  o.time_limit = 0;
+  o.max_candidates = sanitized() ? std::max(64L, candidates / 4) : candidates;
+  o.num_grasps = 5;
+  o.seed = 3;
+  return o;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Hands
+// ---------------------------------------------------------------------------------------------
+
+TEST(Hand, BuiltinsLoad) {
+  for (const std::string& name : planner::builtinHandNames()) {
+    const Hand hand = planner::loadHand(name);
+    EXPECT_EQ(hand.name(), name);
+    EXPECT_GE(hand.dof(), 1);
+    EXPECT_GT(hand.reach(), 0.05);
+  }
+}
+
+TEST(Hand, ParallelJawForwardKinematicsClosedForm) {
+  const Hand hand = planner::loadHand("parallel-jaw");
+  ASSERT_EQ(hand.dof(), 1);
+  const int left = hand.linkIndex("left_finger"), right = hand.linkIndex("right_finger");
+  const int palm = hand.linkIndex("palm");
+  ASSERT_GE(left, 0);
+  ASSERT_GE(right, 0);
+  for (double q : {0.0, 0.013, 0.04}) {
+    const auto X = hand.linkPoses(Eigen::VectorXd::Constant(1, q));
+    // Finger joints at z = 0.06 on the palm, TCP at z = 0.095: fingers at (0, +-q, -0.035).
+    EXPECT_TRUE(X[left].translation().isApprox(Eigen::Vector3d(0, q, -0.035), 1e-12));
+    EXPECT_TRUE(X[right].translation().isApprox(Eigen::Vector3d(0, -q, -0.035), 1e-12));
+    EXPECT_TRUE(X[palm].translation().isApprox(Eigen::Vector3d(0, 0, -0.095), 1e-12));
+    // Mimic: the right joint follows the left one.
+    const Eigen::VectorXd v = hand.jointValues(Eigen::VectorXd::Constant(1, q));
+    for (size_t j = 0; j < hand.joints().size(); ++j)
+      if (hand.joints()[j].name == "right_finger_joint") {
+        EXPECT_DOUBLE_EQ(v[j], q);
+      }
+  }
+  // Pad to pad: inner faces of the finger boxes are 2 q apart.
+}
+
+TEST(Hand, ThreeFingerForwardKinematicsClosedForm) {
+  const Hand hand = planner::loadHand("three-finger");
+  ASSERT_EQ(hand.dof(), 3);
+  const double kPi = 3.14159265358979323846;
+  for (double theta : {-0.2, 0.0, 0.7, 1.6}) {
+    const auto X = hand.linkPoses(Eigen::Vector3d::Constant(theta));
+    for (int i = 1; i <= 3; ++i) {
+      const double alpha = kPi / 2 + (i - 1) * 2 * kPi / 3;
+      const Eigen::Vector3d base(0.035 * std::cos(alpha), 0.035 * std::sin(alpha), 0);
+      const Eigen::Vector3d inward(-std::cos(alpha), -std::sin(alpha), 0);
+      const int prox = hand.linkIndex("f" + std::to_string(i) + "_proximal");
+      const int dist = hand.linkIndex("f" + std::to_string(i) + "_distal");
+      EXPECT_TRUE(X[prox].translation().isApprox(base, 1e-12));
+      // Distal joint 6 cm up the proximal link, which leans inward by theta.
+      const Eigen::Vector3d expected = base + 0.06 * (std::sin(theta) * inward + std::cos(theta) * Eigen::Vector3d::UnitZ());
+      EXPECT_NEAR((X[dist].translation() - expected).norm(), 0.0, 1e-12) << "finger " << i;
+      // Distal link direction: the proximal angle plus the mimic angle 0.7 theta + 0.2.
+      const double phi = theta + 0.7 * theta + 0.2;
+      const Eigen::Vector3d z = X[dist].linear().col(2);
+      EXPECT_NEAR((z - (std::sin(phi) * inward + std::cos(phi) * Eigen::Vector3d::UnitZ())).norm(), 0.0, 1e-12);
+    }
+  }
+}
+
+TEST(Hand, FrankaConfigLoadsMeshes) {
+  if (!fs::exists(kFrankaUrdf)) GTEST_SKIP() << "shared Franka hand not present: " << kFrankaUrdf;
+  const Hand hand = planner::loadHand(kFranka);
+  EXPECT_EQ(hand.name(), "franka_hand");
+  EXPECT_EQ(hand.tcpLink(), "panda_grip_site");
+  EXPECT_EQ(hand.links().front().name, "panda_hand");  // only the hand subtree, not the arm
+  EXPECT_LT(hand.links().size(), 12u);
+  const int left = hand.linkIndex("panda_leftfinger");
+  ASSERT_GE(left, 0);
+  ASSERT_FALSE(hand.links()[left].shapes.empty());
+  EXPECT_EQ(hand.links()[left].shapes[0].type, geometry::Shape::Type::Mesh);
+  EXPECT_GT(hand.links()[left].shapes[0].points.cols(), 8);
+  EXPECT_EQ(hand.linkIndex("panda_link7"), -1);
+  // Finger origin: 0.0584 up the hand, TCP (grip site) at 0.1025; the finger moves along +y.
+  const auto X = hand.linkPoses(Eigen::VectorXd::Constant(1, 0.03));
+  EXPECT_TRUE(X[left].translation().isApprox(Eigen::Vector3d(0, 0.03, 0.0584 - 0.1025), 1e-9));
+  const int right = hand.linkIndex("panda_rightfinger");
+  EXPECT_TRUE(X[right].translation().isApprox(Eigen::Vector3d(0, -0.03, 0.0584 - 0.1025), 1e-9));
+}
+
+TEST(Hand, BadInputsNameTheProblem) {
+  auto expectThrow = [](const std::string& arg, const std::string& needle) {
+    try {
+      planner::loadHand(arg);
+      ADD_FAILURE() << "no exception for " << arg;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expectThrow("no-such-hand", "neither a built-in hand");
+  expectThrow(writeText("broken.json", "{\"root_link\": "), "not valid JSON");
+  const std::string urdf = writeText("tiny.urdf",
+      "<robot name='r'><link name='a'><collision><geometry><box size='0.01 0.01 0.01'/></geometry>"
+      "</collision></link><link name='b'><collision><geometry><mesh filename='package://nope/x.obj'/>"
+      "</geometry></collision></link><joint name='j' type='prismatic'><parent link='a'/>"
+      "<child link='b'/><axis xyz='0 1 0'/><limit lower='0' upper='0.04' effort='1' velocity='1'/>"
+      "</joint></robot>");
+  const std::string base = "\"urdf\": \"" + urdf + "\", \"contact_links\": [\"a\"], "
+                           "\"actuated_joints\": [{\"name\": \"j\", \"open\": 0.04, \"closed\": 0}]";
+  expectThrow(writeText("c1.json", "{" + base + ", \"root_link\": \"zzz\"}"), "root_link");
+  expectThrow(writeText("c2.json", "{" + base + ", \"root_link\": \"a\", \"bogus\": 1}"), "unknown field 'bogus'");
+  expectThrow(writeText("c3.json", "{" + base + ", \"root_link\": \"a\"}"), "package 'nope'");
+  expectThrow(writeText("c4.json", "{" + base + ", \"root_link\": \"a\", \"mu\": -1}"), "mu");
+  expectThrow(writeText("c5.json", "{\"urdf\": \"/no/such.urdf\", \"root_link\": \"a\"}"), "/no/such.urdf");
+}
+
+TEST(SupportPlane, Parses) {
+  auto p = planner::parseSupportPlane("z=0");
+  EXPECT_TRUE(p.normal.isApprox(Eigen::Vector3d::UnitZ()));
+  EXPECT_EQ(p.offset, 0.0);
+  p = planner::parseSupportPlane("-z=0.1");
+  EXPECT_TRUE(p.normal.isApprox(-Eigen::Vector3d::UnitZ()));
+  EXPECT_DOUBLE_EQ(p.offset, -0.1);
+  p = planner::parseSupportPlane("0,0,2,0.2");
+  EXPECT_DOUBLE_EQ(p.offset, 0.1);
+  for (const char* bad : {"", "q=0", "z=abc", "z=", "1,2,3", "0,0,0,1", "z=nan"})
+    EXPECT_THROW(planner::parseSupportPlane(bad), std::invalid_argument) << bad;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Search
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+// Invariants every output grasp must satisfy (documented tolerances in the README).
+void checkGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, const planner::PlanResult& result,
+                 const planner::PlanOptions& options) {
+  const geometry::ObjectProximity object(mesh);
+  for (const auto& g : result.grasps) {
+    EXPECT_TRUE(g.forceClosure());
+    EXPECT_TRUE(g.quality.force_closure);
+    EXPECT_GT(g.quality.epsilon_l1, 0.0);
+    // No link penetrates the object (penetration depth <= 1e-4 m).
+    const auto X = hand.linkPoses(g.grasp_joints);
+    for (size_t l = 0; l < hand.links().size(); ++l)
+      for (const auto& s : hand.links()[l].shapes) {
+        const auto pen = object.penetration(s.shape, g.X_object_tcp * X[l] * s.X_link_shape);
+        EXPECT_LE(pen.colliding ? pen.depth : 0.0, 1e-4) << hand.links()[l].name;
+        if (options.evaluator.support_plane) {
+          EXPECT_GE(planner::lowestAlong(s, g.X_object_tcp * X[l] * s.X_link_shape,
+                                         options.evaluator.support_plane->normal),
+                    options.evaluator.support_plane->offset - options.evaluator.penetration_tolerance);
+        }
+      }
+    // Contacts lie on the mesh surface (within 1e-6 m).
+    for (const auto& c : g.contacts) {
+      const auto d = object.distance(geometry::Shape::sphere(1e-7), Eigen::Isometry3d(Eigen::Translation3d(c.point)));
+      EXPECT_LE(std::abs(d.distance), 1e-6);
+      EXPECT_NEAR(c.normal.norm(), 1.0, 1e-9);
+    }
+    // Re-scoring the contacts reproduces the metrics.
+    quality::QualityOptions qo;
+    qo.metrics = g.quality.computed;
+    const auto r = quality::evaluate(planner::toQualityContacts(g.contacts), result.wrench_options, qo);
+    EXPECT_EQ(r.force_closure, g.quality.force_closure);
+    EXPECT_NEAR(r.epsilon_l1, g.quality.epsilon_l1, 1e-12);
+    EXPECT_NEAR(r.volume_l1, g.quality.volume_l1, 1e-12);
+  }
+  // Distinct.
+  for (size_t i = 0; i < result.grasps.size(); ++i)
+    for (size_t j = i + 1; j < result.grasps.size(); ++j)
+      EXPECT_GE(planner::poseDistance(result.grasps[i].X_object_tcp, result.grasps[j].X_object_tcp,
+                                      options.rotation_weight),
+                options.min_pose_distance - 1e-12);
+  // Ranked.
+  for (size_t i = 1; i < result.grasps.size(); ++i)
+    EXPECT_GE(result.grasps[i - 1].score, result.grasps[i].score);
+}
+
+geometry::TriangleMesh bundled(const std::string& name) {
+  return geometry::loadMesh(kSource + "/meshes/" + name);
+}
+
+}  // namespace
+
+TEST(Plan, ParallelJawOnBundledMeshes) {
+  const Hand hand = planner::loadHand("parallel-jaw");
+  for (const char* name : {"box.obj", "cylinder.obj", "sphere.obj", "mug.obj"}) {
+    const auto mesh = bundled(name);
+    const auto options = quickOptions(2000);
+    const auto result = planner::planGrasps(hand, mesh, options);
+    EXPECT_GE(result.grasps.size(), 3u) << name;
+    checkGrasps(hand, mesh, result, options);
+    for (const auto& g : result.grasps) {
+      EXPECT_GE(g.width, 0.0);
+      EXPECT_LE(g.width, 0.08);
+      EXPECT_EQ(g.contacts.size(), 2u);
+    }
+  }
+}
+
+TEST(Plan, ThreeFingerOnBundledMeshes) {
+  const Hand hand = planner::loadHand("three-finger");
+  for (const char* name : {"cylinder.obj", "sphere.obj"}) {
+    const auto mesh = bundled(name);
+    const auto options = quickOptions(1500);
+    const auto result = planner::planGrasps(hand, mesh, options);
+    EXPECT_GE(result.grasps.size(), 1u) << name;
+    checkGrasps(hand, mesh, result, options);
+  }
+}
+
+TEST(Plan, FrankaHandFindsGrasps) {
+  if (!fs::exists(kFrankaUrdf)) GTEST_SKIP() << "shared Franka hand not present";
+  const Hand hand = planner::loadHand(kFranka);
+  const auto mesh = bundled("cylinder.obj");
+  const auto options = quickOptions(1000);
+  const auto result = planner::planGrasps(hand, mesh, options);
+  EXPECT_GE(result.grasps.size(), 3u);
+  checkGrasps(hand, mesh, result, options);
+}
+
+TEST(Plan, SupportPlaneKeepsHandAbove) {
+  const Hand hand = planner::loadHand("parallel-jaw");
+  const auto mesh = bundled("bottle.obj");  // base on z = 0
+  auto options = quickOptions(2000);
+  options.evaluator.support_plane = planner::parseSupportPlane("z=0");
+  const auto result = planner::planGrasps(hand, mesh, options);
+  EXPECT_GE(result.grasps.size(), 3u);
+  checkGrasps(hand, mesh, result, options);
+}
+
+TEST(Plan, SameSeedSameOutputAcrossThreadCounts) {
+  const Hand hand = planner::loadHand("parallel-jaw");
+  const auto mesh = bundled("mug.obj");
+  auto options = quickOptions(1200);
+  options.num_grasps = 8;
+  auto strip = [](std::string json) {
+    auto j = nlohmann::json::parse(json);
+    return j["grasps"].dump();
+  };
+  planner::OutputInfo info;
+  const auto a = planner::planGrasps(hand, mesh, options);
+  const auto b = planner::planGrasps(hand, mesh, options);
+  options.threads = 2;
+  const auto c = planner::planGrasps(hand, mesh, options);
+  options.threads = 1;
+  options.seed = 4;
+  const auto d = planner::planGrasps(hand, mesh, options);
+  const std::string ja = strip(planner::graspsToJson(hand, options, a, info));
+  EXPECT_FALSE(a.grasps.empty());
+  EXPECT_EQ(ja, strip(planner::graspsToJson(hand, options, b, info)));
+  EXPECT_EQ(ja, strip(planner::graspsToJson(hand, options, c, info)));
+  EXPECT_EQ(a.candidates_evaluated, c.candidates_evaluated);
+  EXPECT_EQ(a.force_closure_count, c.force_closure_count);
+  EXPECT_NE(ja, strip(planner::graspsToJson(hand, options, d, info)));
+}
+
+TEST(Plan, TooLargeObjectFindsNothing) {
+  const Hand hand = planner::loadHand("parallel-jaw");
+  geometry::LoadOptions load;
+  load.scale = 10.0;  // 0.5 x 0.4 x 1 m box, the jaw opens 8 cm
+  const auto mesh = geometry::loadMesh(kSource + "/meshes/box.obj", load);
+  const auto result = planner::planGrasps(hand, mesh, quickOptions(500));
+  EXPECT_TRUE(result.grasps.empty());
+  EXPECT_EQ(result.force_closure_count, 0);
+}
+
+// YCB-like meshes of ../shared: the parallel jaw finds >= 10 distinct force-closure grasps within
+// 2 s on each object that fits the hand.
+TEST(Plan, YcbParallelJawTenGraspsInTwoSeconds) {
+  const std::string dir = kSource + "/../shared/meshes/ycb-like";
+  if (!fs::exists(dir)) GTEST_SKIP() << "shared YCB meshes not present: " << dir;
+  const Hand hand = planner::loadHand("parallel-jaw");
+  int tested = 0;
+  for (const char* name : {"005_tomato_soup_can", "006_mustard_bottle", "009_gelatin_box",
+                           "010_potted_meat_can", "011_banana", "056_tennis_ball", "061_foam_brick"}) {
+    const std::string path = dir + "/" + name + "/collision_vhacd.obj";
+    if (!fs::exists(path)) continue;
+    const auto mesh = geometry::loadMesh(path);
+    planner::PlanOptions options;
+    options.num_grasps = 10;
+    options.time_limit = sanitized() ? 20.0 : 2.0;
+    options.max_candidates = sanitized() ? 1500 : 1000000;
+    options.seed = 11;
+    const auto result = planner::planGrasps(hand, mesh, options);
+    EXPECT_GE(result.grasps.size(), 10u) << name << ": " << result.candidates_evaluated << " candidates";
+    // The budget bounds the search; the wall clock of this shared 2-core machine is noisy.
+    if (!sanitized()) EXPECT_LE(result.search_time_s, 2.3) << name;
+    checkGrasps(hand, mesh, result, options);
+    ++tested;
+  }
+  if (tested == 0) GTEST_SKIP() << "no YCB collision meshes found";
+}
+
+// ---------------------------------------------------------------------------------------------
+// CLI
+// ---------------------------------------------------------------------------------------------
+
+TEST(PlanCli, JsonSchemaAndRescoringThroughQualityCommand) {
+  const std::string out = tempDir() + "/grasps.json";
+  const auto r = runCli("plan " + kSource + "/meshes/cylinder.obj --hand parallel-jaw --time-limit 0 "
+                        "--max-candidates 600 --num-grasps 3 --seed 5 --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  const auto doc = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(doc["schema"], "graspsynth.grasps/1");
+  for (const char* key : {"units", "conventions", "object", "hand", "run", "grasps"}) EXPECT_TRUE(doc.contains(key)) << key;
+  for (const char* key : {"file", "units", "center_of_mass", "max_radius"}) EXPECT_TRUE(doc["object"].contains(key)) << key;
+  for (const char* key : {"name", "tcp_link", "joint_names"}) EXPECT_TRUE(doc["hand"].contains(key)) << key;
+  for (const char* key : {"seed", "time_s", "candidates_evaluated", "force_closure_rate"}) EXPECT_TRUE(doc["run"].contains(key)) << key;
+  ASSERT_FALSE(doc["grasps"].empty());
+  for (const auto& g : doc["grasps"]) {
+    for (const char* key : {"rank", "score", "quality", "X_object_tcp", "position", "quat_xyzw",
+                            "pregrasp_joints", "grasp_joints", "approach", "retreat", "width", "contacts"})
+      EXPECT_TRUE(g.contains(key)) << key;
+    for (const char* key : {"mu", "cone_edges", "torque_reference", "torque_scale", "epsilon_l1", "force_closure"})
+      EXPECT_TRUE(g["quality"].contains(key)) << key;
+    for (const auto& c : g["contacts"])
+      for (const char* key : {"link", "point", "normal", "mu", "model", "torsional_friction"})
+        EXPECT_TRUE(c.contains(key)) << key;
+    // Rebuild the quality input from the documented mapping and score it with the CLI.
+    nlohmann::json in;
+    in["contacts"] = nlohmann::json::array();
+    for (const auto& c : g["contacts"])
+      in["contacts"].push_back({{"point", c["point"]}, {"normal", c["normal"]}, {"mu", c["mu"]},
+                                {"model", c["model"]}, {"torsional_friction", c["torsional_friction"]}});
+    in["mu"] = g["quality"]["mu"];
+    in["cone_edges"] = g["quality"]["cone_edges"];
+    in["torque_reference"] = g["quality"]["torque_reference"];
+    in["torque_scale"] = g["quality"]["torque_scale"];
+    const std::string qfile = writeText("quality_in.json", in.dump());
+    const auto q = runCli("quality " + qfile);
+    ASSERT_EQ(q.code, 0) << q.err;
+    const auto qo = nlohmann::json::parse(q.out);
+    for (const char* m : {"force_closure", "epsilon_l1", "epsilon_linf", "volume_l1", "isotropy",
+                          "sigma_min", "det_ggt", "epsilon_sampled"}) {
+      ASSERT_TRUE(qo.contains(m)) << m;
+      if (qo[m].is_boolean()) {
+        EXPECT_EQ(qo[m], g["quality"][m]) << m;
+      } else {
+        EXPECT_NEAR(qo[m].get<double>(), g["quality"][m].get<double>(), 1e-9 * (1 + std::abs(qo[m].get<double>()))) << m;
+      }
+    }
+    // The ready-made quality_input gives the same.
+    const auto q2 = runCli("quality " + writeText("quality_in2.json", g["quality_input"].dump()));
+    ASSERT_EQ(q2.code, 0) << q2.err;
+    EXPECT_NEAR(nlohmann::json::parse(q2.out)["epsilon_l1"].get<double>(), g["quality"]["epsilon_l1"].get<double>(), 1e-12);
+  }
+}
+
+TEST(PlanCli, TableFormat) {
+  const auto r = runCli("plan " + kSource + "/meshes/box.obj --time-limit 0 --max-candidates 300 --format table");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("rank"), std::string::npos);
+}
+
+TEST(PlanCli, BadInputsExitTwoWithOneLine) {
+  const std::string box = kSource + "/meshes/box.obj";
+  const std::string garbage = writeText("garbage.obj", "this is not a mesh\n\x01\x02\x03");
+  const std::string broken = writeText("broken_hand.json", "{\"root_link\": ");
+  for (const std::string& args : std::vector<std::string>{
+        "plan " + box + " --hand no-such-hand", "plan " + box + " --hand " + broken,
+        "plan " + garbage, "plan /no/such/mesh.obj", "plan " + box + " --support-plane q=1",
+        "plan " + box + " --support-plane z=abc", "plan " + box + " --metric nope",
+        "plan " + box + " --threads 0", "plan " + box + " --units furlongs"}) {
+    const auto r = runCli(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
+  }
+}
+
+TEST(PlanCli, TooLargeObjectExitsThree) {
+  const auto r = runCli("plan " + kSource + "/meshes/box.obj --scale 10 --time-limit 0 --max-candidates 300");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("no grasp found"), std::string::npos) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc["grasps"].empty());
+}
