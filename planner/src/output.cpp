@@ -183,9 +183,9 @@ std::string graspsToTable(const Hand& hand, const PlanOptions& options, const Pl
                     ? static_cast<double>(result.force_closure_count) / result.candidates_evaluated
                     : 0.0);
   out << line;
-  std::snprintf(line, sizeof line, "%4s  %-12s %11s %9s %8s  %s\n", "rank",
-                quality::metricName(options.evaluator.score_metric), "epsilon_l1", "width_mm",
-                "contacts", "position_mm");
+  std::snprintf(line, sizeof line, "%4s  %-12s %11s %9s %8s  %s   (score = %s)\n", "rank",
+                "score", "epsilon_l1", "width_mm", "contacts", "position_mm",
+                quality::metricName(options.evaluator.score_metric));
   out << line;
   for (size_t i = 0; i < result.grasps.size(); ++i) {
     const GraspCandidate& g = result.grasps[i];
