@@ -118,26 +118,18 @@ class InnerPolytope {
     Eigen::Index best = 0;
     (C.colwise() - mean).colwise().squaredNorm().maxCoeff(&best);
     chosen[0] = best;
-    Eigen::Matrix<double, D, D> Q;  // orthonormal basis of the chosen affine hull directions
+    // Residuals of every candidate against the affine hull of the chosen ones, updated by one
+    // projection per round (modified Gram-Schmidt).
     const double rank_tol = kRankTol * scale_;
+    res_.resize(D, n);
+    res_ = C.colwise() - C.col(chosen[0]);
     for (int r = 0; r < D; ++r) {
-      double best_d = -1;
-      Vec<D> best_res = Vec<D>::Zero();
-      for (Eigen::Index j = 0; j < n; ++j) {
-        Vec<D> d = C.col(j) - C.col(chosen[0]);
-        for (int q = 0; q < r; ++q) d -= Q.col(q).dot(d) * Q.col(q);
-        const double dn = d.squaredNorm();
-        if (dn > best_d) {
-          best_d = dn;
-          best = j;
-          best_res = d;
-        }
-      }
+      Eigen::Index far = 0;
+      const double best_d = res_.colwise().squaredNorm().maxCoeff(&far);
       if (!(std::sqrt(best_d) > rank_tol)) return false;
-      chosen[r + 1] = best;
-      Vec<D> q = best_res.normalized();
-      for (int p = 0; p < r; ++p) q -= Q.col(p).dot(q) * Q.col(p);  // re-orthogonalize
-      Q.col(r) = q.normalized();
+      chosen[r + 1] = far;
+      const Vec<D> q = res_.col(far) / std::sqrt(best_d);
+      res_ -= q * (q.transpose() * res_);
     }
     for (int i = 0; i <= D; ++i) {
       pts_.push_back(C.col(chosen[i]));
@@ -337,6 +329,7 @@ class InnerPolytope {
   std::vector<int> visible_, stack_;
   std::vector<char> mark_;
   std::vector<Ridge> ridges_;
+  Eigen::Matrix<double, D, Eigen::Dynamic> res_;
   Vec<D> interior_ = Vec<D>::Zero();
   double scale_ = 1.0;
   double eps_ = 0.0;
