@@ -12,17 +12,18 @@ trap 'rm -rf "$TMP"' EXIT
 "$BIN/bench_quality" --emit-jsonl "$N" 3 8 > "$TMP/grasps.jsonl"
 
 FAST_ONLY=force_closure,epsilon_l1,epsilon_linf,task_resistance,isotropy,sigma_min,det_ggt,epsilon_sampled
+# Prints wall time and CPU time (user + sys; the command is single-threaded, and CPU time stays
+# honest on a loaded machine), and throughput per CPU second.
 run() {  # label, then graspsynth quality options
   local label=$1
   shift
-  local start end
-  start=$(date +%s.%N)
-  "$BIN/graspsynth" quality "$@" "$TMP/grasps.jsonl" > "$TMP/out.jsonl"
-  end=$(date +%s.%N)
+  local TIMEFORMAT='%R %U %S' times
+  times=$( { time "$BIN/graspsynth" quality "$@" "$TMP/grasps.jsonl" > "$TMP/out.jsonl"; } 2>&1 )
   local lines
   lines=$(wc -l < "$TMP/out.jsonl")
-  awk -v l="$label" -v n="$lines" -v s="$start" -v e="$end" \
-    'BEGIN { t = e - s; printf "%-58s %6d grasps %8.2f s %9.0f grasps/s %8.1f us/grasp\n", l, n, t, n / t, 1e6 * t / n }'
+  echo "$times" | awk -v l="$label" -v n="$lines" '{ cpu = $2 + $3;
+    printf "%-56s %6d grasps  wall %7.2f s  cpu %7.2f s  %7.0f grasps/cpu-s  %7.1f us/grasp\n",
+           l, n, $1, cpu, n / cpu, 1e6 * cpu / n }'
 }
 run "fast, --metrics force_closure,epsilon_l1" --metrics force_closure,epsilon_l1
 run "fast, every metric without a Qhull hull" --metrics "$FAST_ONLY"
