@@ -303,3 +303,15 @@ TEST(Quality, BadOptionsNameTheField) {
   q.method = Method::Qhull;
   EXPECT_THROW(evaluate(big, q), std::invalid_argument);
 }
+
+TEST(Quality, SampledEpsilonIsZeroWhenNotForceClosure) {
+  // Two antipodal frictionless contacts: h(u) = |u . w| > 0 for almost every sampled u, but the
+  // GWS is a segment.
+  std::vector<Contact> cs = planarAntipodal(0.0);
+  for (auto& c : cs) c.model = ContactModel::Frictionless;
+  const WrenchSet s = primitiveWrenches(cs, WrenchOptions{});
+  EXPECT_GT(epsilonSampled(s.wrenches, 100, 0), 0.0);
+  QualityOptions q;
+  q.metrics = kEpsilonSampled;
+  EXPECT_EQ(evaluate(s, q).epsilon_sampled, 0.0);
+}

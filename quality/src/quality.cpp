@@ -209,7 +209,11 @@ QualityResult evaluate(const WrenchSet& set, const QualityOptions& options) {
     r.computed |= want & (kIsotropy | kSigmaMin | kDetGGt);
   }
   if (want & kEpsilonSampled) {
-    r.epsilon_sampled = epsilonSampled(We, options.epsilon_samples, options.seed);
+    // The sampled minimum is an upper bound that stays positive for flat GWSs (no sample hits
+    // the exact separating direction); like every epsilon it is 0 when not force-closure.
+    const bool fc = (r.computed & kForceClosure) ? r.force_closure
+                                                 : (qhull ? forceClosureQhull(W) : forceClosureFast(W));
+    r.epsilon_sampled = fc ? epsilonSampled(We, options.epsilon_samples, options.seed) : 0.0;
     r.epsilon_samples = options.epsilon_samples;
     r.computed |= kEpsilonSampled;
   }

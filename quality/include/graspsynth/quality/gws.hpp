@@ -81,8 +81,9 @@ double volumeLinf(const WrenchSet& set, long max_points);
 // ---------------------------------------------------------------------------------------------
 
 /// Sampled-direction epsilon: min over `samples` seeded uniform unit directions u of the support
-/// h(u) = max_j <u, w_j>; an upper bound of epsilon_l1 that converges to it. 0 when that min is
-/// <= 0 (then the grasp is certainly not force-closure).
+/// h(u) = max_j <u, w_j>; an upper bound of epsilon_l1 that converges to it (its error falls
+/// only as samples^(-1/(dim-1))). 0 when that min is <= 0. It can stay positive for a grasp that
+/// is not force-closure; evaluate() reports 0 then, as for every epsilon.
 double epsilonSampled(const Eigen::Ref<const Eigen::MatrixXd>& W, int samples, unsigned long seed);
 
 }  // namespace graspsynth::quality
