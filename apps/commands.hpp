@@ -15,5 +15,6 @@ using Runner = std::function<int()>;
 void addQualityCommand(CLI::App& app, Runner& runner);
 void addInspectCommand(CLI::App& app, Runner& runner);
 void addPlanCommand(CLI::App& app, Runner& runner);
+void addBenchCommand(CLI::App& app, Runner& runner);
 
 }  // namespace graspsynth::apps

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   graspsynth::apps::addQualityCommand(app, runner);
   graspsynth::apps::addInspectCommand(app, runner);
   graspsynth::apps::addPlanCommand(app, runner);
+  graspsynth::apps::addBenchCommand(app, runner);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

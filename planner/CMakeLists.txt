@@ -6,6 +6,7 @@ set(PLANNER_SOURCES
   src/grasp_evaluator.cpp
   src/planner.cpp
   src/output.cpp
+  src/bench.cpp
 )
 add_library(planner ${PLANNER_SOURCES})
 add_library(graspsynth::planner ALIAS planner)

@@ -26,3 +26,6 @@ add_dependencies(test_cli_quality graspsynth)
 graspsynth_add_test(test_planner SOURCES test_planner.cpp
   LIBS graspsynth::planner nlohmann_json::nlohmann_json)
 add_dependencies(test_planner graspsynth)
+graspsynth_add_test(test_bench SOURCES test_bench.cpp
+  LIBS graspsynth::planner nlohmann_json::nlohmann_json)
+add_dependencies(test_bench graspsynth)

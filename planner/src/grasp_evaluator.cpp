@@ -2,6 +2,7 @@
 #include "graspsynth/planner/grasp.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -273,6 +274,7 @@ quality::QualityResult GraspEvaluator::score(const std::vector<GraspContact>& co
                                              unsigned metrics) const {
   quality::QualityOptions qo;
   qo.metrics = metrics;
+  qo.method = options_.quality_method;
   try {
     return quality::evaluate(toQualityContacts(contacts), wrench_options_, qo);
   } catch (const quality::QualityError&) {
@@ -422,7 +424,9 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
                                                  : CandidateStatus::GraspCollides;
     return cand;
   }
+  const auto t_quality = std::chrono::steady_clock::now();
   cand.quality = score(cand.contacts, options_.metrics | options_.score_metric | quality::kForceClosure);
+  cand.quality_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_quality).count();
   cand.score = metricValue(cand.quality, options_.score_metric);
   cand.status = cand.quality.force_closure ? CandidateStatus::ForceClosure
                                            : CandidateStatus::NotForceClosure;

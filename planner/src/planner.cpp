@@ -118,7 +118,10 @@ class SurfaceGraspSampler : public ob::StateSampler {
     const double roll = rng_.uniformReal(0, 2 * M_PI);
     const double standoff = rng_.uniformReal(c.standoff_min, c.standoff_max);
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    if (c.antipodal && c.max_width > 0 && rng_.uniform01() < 0.85) {
+    const PlanOptions::Sampler kind = ctx_.options.sampler;
+    const bool antipodal = kind == PlanOptions::Sampler::Antipodal ||
+                           (kind == PlanOptions::Sampler::Default && c.antipodal);
+    if (antipodal && c.max_width > 0 && rng_.uniform01() < 0.85) {
       const auto hit = ctx_.object.raycast(p - 1e-6 * n, -n, c.max_width);
       if (hit && hit->distance > 1e-4 && hit->distance < 0.97 * c.max_width) {
         const Eigen::Vector3d centre = 0.5 * (p + hit->p_object_hit);
@@ -132,7 +135,13 @@ class SurfaceGraspSampler : public ob::StateSampler {
         return;
       }
     }
-    const Eigen::Vector3d a = -n;
+    Eigen::Vector3d a = -n;
+    if (kind == PlanOptions::Sampler::Uniform) {  // uniform over the inward hemisphere
+      Eigen::Vector3d g(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
+      if (g.norm() < 1e-12) g = a;
+      a = g.normalized();
+      if (a.dot(n) > 0) a = -a;
+    }
     Eigen::Vector3d e1, e2;
     orthonormalBasis(a, e1, e2);
     const Eigen::Vector3d u = std::cos(roll) * e1 + std::sin(roll) * e2;
@@ -183,7 +192,12 @@ struct BatchResult {
   long evaluated = 0;
   std::vector<Found> fc;
   std::map<std::string, long> counts;
+  PlanResult::PhaseTimes times;
 };
+
+double secondsSince(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
 }  // namespace
 
@@ -268,6 +282,7 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
                                     static_cast<std::uint32_t>(splitmix64(options.seed * 0x100000001B3ull + b) >> 32));
         BatchResult& br = batches[i];
         for (long k = 0; k < n; ++k) {
+          auto t_phase = std::chrono::steady_clock::now();
           const bool refine = !elite_snapshot.empty() && sampler.rng().uniform01() < options.refine_fraction;
           if (refine) {
             const int e = sampler.rng().uniformInt(0, static_cast<int>(elite_snapshot.size()) - 1);
@@ -277,11 +292,18 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
             sampler.sampleUniform(state);
           }
           ++br.evaluated;
-          if (!si->isValid(state)) {
+          br.times.sampling_s += secondsSince(t_phase);
+          t_phase = std::chrono::steady_clock::now();
+          const bool valid = si->isValid(state);
+          br.times.collision_s += secondsSince(t_phase);
+          if (!valid) {
             ++br.counts[toString(CandidateStatus::OpenHandCollides)];
             continue;
           }
+          t_phase = std::chrono::steady_clock::now();
           GraspCandidate c = evaluator.evaluate(statePose(state), false);
+          br.times.closing_s += secondsSince(t_phase) - c.quality_s;
+          br.times.quality_s += c.quality_s;
           ++br.counts[toString(c.status)];
           if (c.forceClosure()) br.fc.push_back({std::move(c), b * B + k, elapsed()});
         }
@@ -300,6 +322,10 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
     for (long i = 0; i < k; ++i) {
       result.candidates_evaluated += batches[i].evaluated;
       for (const auto& [name, c] : batches[i].counts) result.status_counts[name] += c;
+      result.phase_times.sampling_s += batches[i].times.sampling_s;
+      result.phase_times.collision_s += batches[i].times.collision_s;
+      result.phase_times.closing_s += batches[i].times.closing_s;
+      result.phase_times.quality_s += batches[i].times.quality_s;
       for (Found& f : batches[i].fc) {
         if (result.first_force_closure_s < 0 || f.time_s < result.first_force_closure_s)
           result.first_force_closure_s = f.time_s;

@@ -46,6 +46,7 @@ struct EvaluatorOptions {
   unsigned metrics = quality::kForceClosure | quality::kEpsilonL1;  ///< during the search
   quality::Metric score_metric = quality::kEpsilonL1;
   std::optional<SupportPlane> support_plane;
+  quality::Method quality_method = quality::Method::Fast;  ///< GWS method of every score
 };
 
 enum class CandidateStatus {
@@ -63,6 +64,7 @@ struct GraspCandidate {
   quality::QualityResult quality;
   double score = 0.0;
   double width = -1.0;              ///< parallel jaw opening at the grasp [m]; < 0 n/a
+  double quality_s = 0.0;           ///< time evaluate() spent scoring the contacts [s]
   bool forceClosure() const { return status == CandidateStatus::ForceClosure; }
 };
 

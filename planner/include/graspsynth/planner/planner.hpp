@@ -38,6 +38,12 @@ struct PlanOptions {
   double min_pose_distance = 0.01;  ///< m: distinct grasps differ at least this much
   double rotation_weight = 0.05;    ///< m per rad in the pose distance
   int surface_samples = 4000;       ///< size of the seeded surface point pool
+  /// Candidate sampler. Default: approach along the inward normal of a pool point, antipodal
+  /// pairs when the hand config says `antipodal` (what `plan` does). Normal: normal approach
+  /// only. Uniform: a pool point approached from a direction uniform over the inward
+  /// hemisphere (the baseline). Antipodal: antipodal pairs whatever the config (max_width > 0).
+  enum class Sampler { Default, Normal, Uniform, Antipodal };
+  Sampler sampler = Sampler::Default;
   bool check_approach = true;       ///< OMPL motion validator from pre-grasp to grasp
   /// Metrics reported for output grasps. volume_linf is left out by default: its Qhull
   /// enumeration of the Minkowski sum costs ~0.12 s per two-pad grasp (the whole search budget
@@ -62,6 +68,13 @@ struct PlanResult {
   double max_radius = 0.0;
   std::string mass_properties_from;
   quality::WrenchOptions wrench_options;
+  /// Search time per phase, summed over candidates and threads [s] (exceeds search_time_s with
+  /// threads > 1): sampling states, open-hand collision check, closing (closing the fingers,
+  /// contacts, closed-hand check), quality (scoring the contacts).
+  struct PhaseTimes {
+    double sampling_s = 0.0, collision_s = 0.0, closing_s = 0.0, quality_s = 0.0;
+  };
+  PhaseTimes phase_times;
 };
 
 /// Pose distance used for distinctness: |p1 - p2| + rotation_weight * angle(R1^T R2).
