@@ -172,6 +172,39 @@ TEST(MassProperties, OpenMeshUsesConvexHull) {
   EXPECT_NEAR(mp.surface_area, 22.0 - 6.0, 1e-12);  // area of the mesh itself
 }
 
+TEST(MassProperties, SmallHolesAreCapped) {
+  g::TriangleMesh sphere = g::makeSphere(1.0, 4);
+  const g::MassProperties closed = g::computeMassProperties(sphere);
+  // Remove 3 triangles of 5120: a small hole, as in scanned meshes.
+  sphere.triangles.col(0) = sphere.triangles.col(sphere.triangles.cols() - 1);
+  sphere.triangles.col(1) = sphere.triangles.col(sphere.triangles.cols() - 2);
+  sphere.triangles.col(2) = sphere.triangles.col(sphere.triangles.cols() - 3);
+  sphere.triangles.conservativeResize(3, sphere.triangles.cols() - 3);
+  ASSERT_GT(g::analyzeTopology(sphere).boundary_edges, 0);
+  const g::MassProperties mp = g::computeMassProperties(sphere);
+  EXPECT_EQ(mp.from, "mesh_holes_filled");
+  ASSERT_EQ(mp.warnings.size(), 1u);
+  EXPECT_NE(mp.warnings[0].find("boundary edges capped"), std::string::npos) << mp.warnings[0];
+  EXPECT_NEAR(mp.volume, closed.volume, 1e-4 * closed.volume);
+  EXPECT_LT(mp.center_of_mass.norm(), 1e-4);
+  EXPECT_TRUE(mp.inertia.isApprox(closed.inertia, 1e-3));
+}
+
+// Two cubes sharing one edge: 4 triangles on that edge, two each way; still a closed 2-cycle.
+TEST(MassProperties, BalancedNonManifoldEdgeIsIntegrated) {
+  const g::TriangleMesh a = g::makeBox({1, 1, 1});
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(1, 1, 0);
+  g::TriangleMesh both = g::concatenate({a, g::transformed(a, X)});
+  g::cleanMesh(both);  // joins the two shared corner pairs
+  const g::MeshTopology topo = g::analyzeTopology(both);
+  EXPECT_EQ(topo.non_manifold_edges, 1);
+  EXPECT_FALSE(topo.closed);
+  const g::MassProperties mp = g::computeMassProperties(both);
+  EXPECT_EQ(mp.from, "mesh");
+  EXPECT_NEAR(mp.volume, 2.0, 1e-12);
+}
+
 TEST(MassProperties, OverlappingPartsUseConvexHullDisjointPartsDoNot) {
   const g::TriangleMesh a = g::makeBox({1, 1, 1});
   Eigen::Isometry3d shift = Eigen::Isometry3d::Identity();
@@ -188,6 +221,8 @@ TEST(MassProperties, OverlappingPartsUseConvexHullDisjointPartsDoNot) {
       g::computeMassProperties(g::concatenate({a, g::transformed(a, shift)}));
   EXPECT_EQ(apart.from, "mesh");
   EXPECT_NEAR(apart.volume, 2.0, 1e-12);
+  ASSERT_EQ(apart.warnings.size(), 1u);
+  EXPECT_NE(apart.warnings[0].find("summed over 2 closed parts"), std::string::npos);
   EXPECT_TRUE(apart.center_of_mass.isApprox(Eigen::Vector3d(1.5, 0, 0), 1e-12));
 }
 
@@ -309,6 +344,24 @@ TEST(Load, SharedYcbMeshes) {
     ++count;
   }
   EXPECT_GE(count, 25);
+}
+
+// The three shared mug meshes (a scan with small holes, and two collision meshes with
+// non-manifold edges) describe the same solid: their mass properties agree.
+TEST(Load, SharedMugVariantsAgree) {
+  const std::string dir = sharedMeshesDir();
+  if (dir.empty()) GTEST_SKIP() << "shared meshes not found next to the source tree";
+  g::LoadOptions cm;
+  cm.units = g::Units::CM;
+  std::vector<g::MassProperties> mps;
+  for (const char* name : {"textured.obj", "mug_collision.obj", "mug_collision_tw.obj"}) {
+    mps.push_back(g::computeMassProperties(g::loadMesh(dir + "/ycb-like/025_mug/" + name, cm)));
+    EXPECT_NE(mps.back().from, "convex_hull") << name;
+  }
+  for (const auto& mp : mps) {
+    EXPECT_NEAR(mp.volume, mps[0].volume, 0.03 * mps[0].volume);
+    EXPECT_LT((mp.center_of_mass - mps[0].center_of_mass).norm(), 2e-3);
+  }
 }
 
 TEST(Load, UnitsAndScale) {

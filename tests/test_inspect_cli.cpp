@@ -93,8 +93,10 @@ TEST(InspectCli, SharedMugInCentimetres) {
   const double height = j["bbox_max"][2].get<double>() - j["bbox_min"][2].get<double>();
   EXPECT_GT(height, 0.05);
   EXPECT_LT(height, 0.15);
-  EXPECT_EQ(j["mass_properties_from"], "convex_hull");  // the scan has small holes
+  EXPECT_EQ(j["mass_properties_from"], "mesh_holes_filled");  // the scan has small holes
+  EXPECT_EQ(j["closed"], false);
   EXPECT_FALSE(j["warnings"].empty());
+  EXPECT_NEAR(j["volume"].get<double>(), 1.37e-4, 0.05e-4);  // the mug's material, not its hull
 }
 
 TEST(InspectCli, BadInputExitsTwoWithOneLine) {

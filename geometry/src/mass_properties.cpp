@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -130,6 +131,73 @@ double overlapFraction(const TriangleMesh& mesh, const MeshTopology& topo, int n
   return any == 0 ? 0.0 : static_cast<double>(multiple) / static_cast<double>(any);
 }
 
+// Closes every boundary loop with a fan of triangles from the loop's centroid, wound against
+// the loop so the result is a closed 2-cycle. Returns the mesh with the caps added and their
+// total area in `cap_area`. Requires consistent orientation (every boundary edge appears once).
+TriangleMesh fillHoles(const TriangleMesh& mesh, double& cap_area) {
+  // Directed edges used by the triangles; a boundary edge a->b has no b->a.
+  std::map<std::pair<int, int>, int> directed;
+  for (Eigen::Index t = 0; t < mesh.triangles.cols(); ++t)
+    for (int k = 0; k < 3; ++k) ++directed[{mesh.triangles(k, t), mesh.triangles((k + 1) % 3, t)}];
+  std::multimap<int, int> next;  // boundary edge start -> end
+  for (const auto& [edge, count] : directed)
+    if (!directed.count({edge.second, edge.first}))
+      for (int c = 0; c < count; ++c) next.emplace(edge.first, edge.second);
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> caps;
+  const int base = static_cast<int>(mesh.vertices.cols());
+  cap_area = 0.0;
+  while (!next.empty()) {
+    std::vector<int> loop;
+    auto it = next.begin();
+    const int start = it->first;
+    int at = start;
+    while (it != next.end()) {
+      loop.push_back(at);
+      at = it->second;
+      next.erase(it);
+      if (at == start) break;
+      it = next.find(at);
+    }
+    if (loop.size() < 2) continue;
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int v : loop) c += mesh.vertices.col(v);
+    c /= static_cast<double>(loop.size());
+    const int ci = base + static_cast<int>(vertices.size());
+    vertices.push_back(c);
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      const int a = loop[i], b = loop[(i + 1) % loop.size()];
+      caps.emplace_back(b, a, ci);  // traverses a->b backwards
+      cap_area += 0.5 * (mesh.vertices.col(a) - c).cross(mesh.vertices.col(b) - c).norm();
+    }
+  }
+  TriangleMesh out;
+  out.vertices.resize(3, base + static_cast<Eigen::Index>(vertices.size()));
+  out.vertices.leftCols(base) = mesh.vertices;
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    out.vertices.col(base + static_cast<Eigen::Index>(i)) = vertices[i];
+  out.triangles.resize(3, mesh.triangles.cols() + static_cast<Eigen::Index>(caps.size()));
+  out.triangles.leftCols(mesh.triangles.cols()) = mesh.triangles;
+  for (std::size_t i = 0; i < caps.size(); ++i)
+    out.triangles.col(mesh.triangles.cols() + static_cast<Eigen::Index>(i)) = caps[i];
+  return out;
+}
+
+// True when every undirected edge is used as often in each direction: the surface is a closed
+// 2-cycle and the divergence theorem applies, even with non-manifold edges (two solids sharing
+// an edge).
+bool balancedEdges(const TriangleMesh& mesh) {
+  std::map<std::pair<int, int>, int> balance;
+  for (Eigen::Index t = 0; t < mesh.triangles.cols(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.triangles(k, t), b = mesh.triangles((k + 1) % 3, t);
+      balance[{std::min(a, b), std::max(a, b)}] += a < b ? 1 : -1;
+    }
+  for (const auto& entry : balance)
+    if (entry.second != 0) return false;
+  return true;
+}
+
 }  // namespace
 
 MassProperties computeMassProperties(const TriangleMesh& mesh) {
@@ -137,33 +205,64 @@ MassProperties computeMassProperties(const TriangleMesh& mesh) {
     throw std::invalid_argument("mass properties: mesh has no triangles");
   const MeshTopology topo = analyzeTopology(mesh);
   std::string reason;
-  if (!topo.closed) {
+  const double area = surfaceArea(mesh);
+  if (topo.boundary_edges > 0 && topo.non_manifold_edges == 0 && topo.inconsistent_edges == 0) {
+    // Small holes (scans): cap them and integrate, when the caps are a small part of the area.
+    double cap_area = 0.0;
+    const TriangleMesh filled = fillHoles(mesh, cap_area);
+    if (cap_area <= kMaxHoleAreaFraction * area && balancedEdges(filled)) {
+      MassProperties mp = integrateClosedMesh(filled);
+      if (mp.volume > 0.0) {
+        std::ostringstream note;
+        note.precision(2);
+        note << "mass properties from the mesh with " << topo.boundary_edges
+             << " boundary edges capped (caps are " << 100.0 * cap_area / area
+             << "% of the surface area)";
+        mp.from = "mesh_holes_filled";
+        mp.warnings.push_back(note.str());
+        mp.surface_area = area;
+        mp.max_radius = (mesh.vertices.colwise() - mp.center_of_mass).colwise().norm().maxCoeff();
+        return mp;
+      }
+    }
+  }
+  if (!topo.closed && !(topo.boundary_edges == 0 && balancedEdges(mesh))) {
     reason = "surface is open (" + std::to_string(topo.boundary_edges) + " boundary edges, " +
              std::to_string(topo.non_manifold_edges) + " non-manifold edges)";
-  } else if (topo.inconsistent_edges > 0) {
+  } else if (topo.inconsistent_edges > 0 && !balancedEdges(mesh)) {
     reason = "orientation is inconsistent on " + std::to_string(topo.inconsistent_edges) +
              " edges";
-  } else if (topo.parts > 1) {
+  }
+  std::string parts_note;
+  if (reason.empty() && topo.parts > 1) {
     const double overlap = overlapFraction(mesh, topo, 24);
+    std::ostringstream s;
+    s.precision(2);
+    s << topo.parts << " closed parts overlap (about " << 100.0 * overlap
+      << "% of their union is inside two or more parts)";
     if (overlap > kOverlapTolerance) {
-      std::ostringstream s;
-      s.precision(2);
-      s << topo.parts << " closed parts overlap (about " << 100.0 * overlap
-        << "% of their union is inside two or more parts)";
       reason = s.str();
+    } else {
+      std::ostringstream note;
+      note.precision(2);
+      note << "mass properties summed over " << topo.parts
+           << " closed parts (overlap about " << 100.0 * overlap << "% of their union, below "
+           << 100.0 * kOverlapTolerance << "%)";
+      parts_note = note.str();
     }
   }
   MassProperties mp;
   if (reason.empty()) {
     mp = integrateClosedMesh(mesh);
     if (!(mp.volume > 0.0)) reason = "signed volume of the surface is not positive";
+    else if (!parts_note.empty()) mp.warnings.push_back(parts_note);
   }
   if (!reason.empty()) {
     mp = integrateClosedMesh(convexHull(mesh.vertices));
     mp.from = "convex_hull";
     mp.warnings.push_back("mass properties from the convex hull of the vertices: " + reason);
   }
-  mp.surface_area = surfaceArea(mesh);
+  mp.surface_area = area;
   mp.max_radius = (mesh.vertices.colwise() - mp.center_of_mass).colwise().norm().maxCoeff();
   return mp;
 }
