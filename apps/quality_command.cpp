@@ -12,12 +12,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -217,6 +217,21 @@ ParsedInput parseInput(const Json& object, const q::QualityOptions& base) {
   return input;
 }
 
+// Whether the token the parser stopped in (it starts a few bytes before `byte`) is NaN or
+// Infinity in some spelling.
+bool looksNonFinite(const std::string& text, std::size_t byte) {
+  const std::size_t from = byte > 12 ? byte - 12 : 0;
+  std::string window = text.substr(from, byte - from + 8);
+  for (char& c : window) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* word : {"nan", "inf"}) {
+    for (auto at = window.find(word); at != std::string::npos; at = window.find(word, at + 1)) {
+      const bool starts_token = at == 0 || !std::isalnum(static_cast<unsigned char>(window[at - 1]));
+      if (starts_token) return true;
+    }
+  }
+  return false;
+}
+
 // "[json.exception.parse_error.101] parse error at line 1, column 5: ..." -> "at line 1, ...",
 // with a hint when the offending token is NaN or Infinity (which JSON cannot express).
 std::string parseErrorText(const std::string& text, bool single_line) {
@@ -235,11 +250,10 @@ std::string parseErrorText(const std::string& text, bool single_line) {
   const auto close = message.find("] ");
   if (message.rfind("[json.exception.", 0) == 0 && close != std::string::npos)
     message = message.substr(close + 2);
-  if (single_line) message = std::regex_replace(message, std::regex("at line 1, column"), "at column");
-  // The token being read when the parser stopped starts at most a few bytes before `byte`.
-  const std::size_t from = byte > 12 ? byte - 12 : 0;
-  static const std::regex kNonFinite("(^|[^A-Za-z0-9_])[+-]?(nan|inf)", std::regex::icase);
-  if (byte > 0 && std::regex_search(text.substr(from, byte - from + 8), kNonFinite))
+  const std::string line1 = "at line 1, column";
+  if (const auto at = message.find(line1); single_line && at != std::string::npos)
+    message.replace(at, line1.size(), "at column");
+  if (byte > 0 && looksNonFinite(text, byte))
     message += " (JSON has no NaN or Infinity: every number must be finite)";
   return "malformed JSON: " + message;
 }
@@ -379,7 +393,8 @@ void addQualityCommand(CLI::App& app, Runner& runner) {
   sub->add_option("--seed", cli->seed, "seed of epsilon_sampled's directions (default 0)");
   sub->add_option("--out", cli->out, "write the output to this file (atomically) instead of stdout");
   sub->callback([cli, metrics, &runner] {
-    const bool metrics_given = metrics->count() > 0;
+    // Named metrics turn "skipped, see notes" into errors; an explicit "all" stays lenient.
+    const bool metrics_given = metrics->count() > 0 && cli->metrics != "all";
     runner = [cli, metrics_given] { return runQuality(*cli, metrics_given); };
   });
 }
