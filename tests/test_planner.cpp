@@ -370,7 +370,34 @@ TEST(Plan, YcbParallelJawTenGraspsInTwoSeconds) {
     const auto result = planner::planGrasps(hand, mesh, options);
     EXPECT_GE(result.grasps.size(), 10u) << name << ": " << result.candidates_evaluated << " candidates";
     // The budget bounds the search; the wall clock of this shared 2-core machine is noisy.
-    if (!sanitized()) EXPECT_LE(result.search_time_s, 2.3) << name;
+    if (!sanitized()) {
+      EXPECT_LE(result.search_time_s, 2.3) << name;
+    }
+    checkGrasps(hand, mesh, result, options);
+    ++tested;
+  }
+  if (tested == 0) GTEST_SKIP() << "no YCB collision meshes found";
+}
+
+TEST(Plan, YcbThreeFingerFiveGraspsInTwoSeconds) {
+  const std::string dir = kSource + "/../shared/meshes/ycb-like";
+  if (!fs::exists(dir)) GTEST_SKIP() << "shared YCB meshes not present: " << dir;
+  const Hand hand = planner::loadHand("three-finger");
+  int tested = 0;
+  for (const char* name : {"005_tomato_soup_can", "006_mustard_bottle", "009_gelatin_box"}) {
+    const std::string path = dir + "/" + name + "/collision_vhacd.obj";
+    if (!fs::exists(path)) continue;
+    const auto mesh = geometry::loadMesh(path);
+    planner::PlanOptions options;
+    options.num_grasps = 5;
+    options.time_limit = sanitized() ? 20.0 : 2.0;
+    options.max_candidates = sanitized() ? 400 : 1000000;
+    options.seed = 11;
+    const auto result = planner::planGrasps(hand, mesh, options);
+    EXPECT_GE(result.grasps.size(), 5u) << name << ": " << result.candidates_evaluated << " candidates";
+    if (!sanitized()) {
+      EXPECT_LE(result.search_time_s, 2.3) << name;
+    }
     checkGrasps(hand, mesh, result, options);
     ++tested;
   }

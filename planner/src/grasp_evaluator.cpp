@@ -122,20 +122,20 @@ bool isAncestorJoint(const Hand& hand, int joint, int link) {
   return false;
 }
 
-// Largest distance from joint j's origin to any point of its subtree, for any configuration.
-double subtreeRadius(const Hand& hand, int j) {
-  const HandJoint& joint = hand.joints()[j];
-  const HandLink& child = hand.links()[joint.child_link];
+// Largest distance from joint j's origin to a point of link l (below j), for any configuration
+// of revolute joints in between: the chain of joint offsets plus the link's shape extents.
+double linkRadius(const Hand& hand, int j, int l) {
   double r = 0.0;
-  for (const LinkShape& s : child.shapes)
+  for (const LinkShape& s : hand.links()[l].shapes)
     r = std::max(r, s.X_link_shape.translation().norm() + s.shape.boundingRadius());
-  for (size_t k = 0; k < hand.joints().size(); ++k) {
-    const HandJoint& jk = hand.joints()[k];
-    if (jk.parent_link != joint.child_link) continue;
-    double extra = 0.0;
-    if (jk.type == HandJoint::Type::Prismatic)
-      extra = std::isfinite(jk.upper - jk.lower) && jk.upper - jk.lower < 10 ? std::max(std::abs(jk.lower), std::abs(jk.upper)) : 1.0;
-    r = std::max(r, jk.X_parent_joint.translation().norm() + extra + subtreeRadius(hand, static_cast<int>(k)));
+  for (int cur = l; cur >= 0;) {
+    const int pj = hand.links()[cur].parent_joint;
+    if (pj < 0 || pj == j) break;
+    const HandJoint& joint = hand.joints()[pj];
+    r += joint.X_parent_joint.translation().norm();
+    if (joint.type == HandJoint::Type::Prismatic)
+      r += std::max(std::abs(joint.lower), std::abs(joint.upper)) < 10 ? std::max(std::abs(joint.lower), std::abs(joint.upper)) : 1.0;
+    cur = joint.parent_link;
   }
   return r;
 }
@@ -181,7 +181,6 @@ GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity
         m.v_open.push_back(v_open[j]);
         m.v_closed.push_back(v_closed[j]);
       }
-      double bound = 0.0;
       for (size_t l = 0; l < hand.links().size(); ++l) {
         double b = 0.0;
         bool moves = false;
@@ -189,15 +188,15 @@ GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity
           if (isAncestorJoint(hand, js[i], static_cast<int>(l))) {
             moves = true;
             const double rate = std::abs(m.v_closed[i] - m.v_open[i]);
-            b += joints[js[i]].type == HandJoint::Type::Prismatic ? rate
-                                                                   : rate * subtreeRadius(hand, js[i]);
+            b += joints[js[i]].type == HandJoint::Type::Prismatic
+                     ? rate
+                     : rate * linkRadius(hand, js[i], static_cast<int>(l));
           }
         if (moves) {
           m.links.push_back(static_cast<int>(l));
-          bound = std::max(bound, b);
+          m.link_speed.push_back(std::max(b, 1e-9));
         }
       }
-      m.speed_bound = std::max(bound, 1e-9);
       return m;
     };
     // Opposed prismatic pair (a parallel jaw whose second finger mimics the first): close the
@@ -336,15 +335,20 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
     for (int it = 0; it < options_.max_closing_steps; ++it) {
       setT(t);
       X = hand_.linkPosesFromJoints(v);
-      double d = std::numeric_limits<double>::infinity();
-      for (int l : m.links) d = std::min(d, linkDistance(l, X, X_object_tcp, nullptr, nullptr));
+      double d = std::numeric_limits<double>::infinity(), step = std::numeric_limits<double>::infinity();
+      for (size_t i = 0; i < m.links.size(); ++i) {
+        if (hand_.links()[m.links[i]].shapes.empty()) continue;
+        const double dl = linkDistance(m.links[i], X, X_object_tcp, nullptr, nullptr);
+        d = std::min(d, dl);
+        step = std::min(step, (dl - 0.5 * options_.stop_distance) / m.link_speed[i]);
+      }
       if (d < 0) {  // overshoot (should not happen: the advancement is conservative)
         t = t_safe;
         break;
       }
       t_safe = t;
       if (d <= options_.stop_distance || t >= 1.0) break;
-      t = std::min(1.0, t + (d - 0.5 * options_.stop_distance) / m.speed_bound);
+      t = std::min(1.0, t + step);
     }
     setT(t);
   }
@@ -424,6 +428,13 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
                                                  : CandidateStatus::GraspCollides;
     return cand;
   }
+  if (options_.reject_inside)
+    for (size_t l = 0; l < hand_.links().size(); ++l)
+      for (const LinkShape& s : hand_.links()[l].shapes)
+        if (object_.contains((X_object_tcp * X[l] * s.X_link_shape).translation())) {
+          cand.status = CandidateStatus::GraspCollides;
+          return cand;
+        }
   const auto t_quality = std::chrono::steady_clock::now();
   cand.quality = score(cand.contacts, options_.metrics | options_.score_metric | quality::kForceClosure);
   cand.quality_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_quality).count();

@@ -215,7 +215,12 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
   result.max_radius = mass.max_radius;
   result.mass_properties_from = mass.from;
   const geometry::ObjectProximity object(mesh);
-  const GraspEvaluator evaluator(hand, object, mass.center_of_mass, mass.max_radius, options.evaluator);
+  EvaluatorOptions evaluator_options = options.evaluator;
+  const geometry::MeshTopology topology = geometry::analyzeTopology(mesh);
+  bool all_closed = topology.parts > 0;
+  for (bool c : topology.part_closed) all_closed = all_closed && c;
+  if (!all_closed) evaluator_options.reject_inside = false;
+  const GraspEvaluator evaluator(hand, object, mass.center_of_mass, mass.max_radius, evaluator_options);
   result.wrench_options = evaluator.wrenchOptions();
 
   geometry::SamplingOptions so;

@@ -47,6 +47,10 @@ struct EvaluatorOptions {
   quality::Metric score_metric = quality::kEpsilonL1;
   std::optional<SupportPlane> support_plane;
   quality::Method quality_method = quality::Method::Fast;  ///< GWS method of every score
+  /// Reject grasps with a hand-shape centre inside the object (FCL only sees surface crossings,
+  /// so a shape wholly inside a closed object is no collision). Only meaningful for closed
+  /// meshes; planGrasps turns it off when a part of the mesh is open.
+  bool reject_inside = true;
 };
 
 enum class CandidateStatus {
@@ -108,7 +112,7 @@ class GraspEvaluator {
     std::vector<int> joints;
     std::vector<double> v_open, v_closed;
     std::vector<int> links;     ///< links whose pose depends on the mover's joints
-    double speed_bound = 1.0;   ///< max point speed per unit t [m]
+    std::vector<double> link_speed;  ///< per link: max point speed per unit t [m]
   };
   double linkDistance(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
                       const Eigen::Isometry3d& X_object_tcp,
