@@ -9,6 +9,7 @@
 #include "graspsynth/planner/bench.hpp"
 #include "graspsynth/planner/hand.hpp"
 #include "graspsynth/planner/planner.hpp"
+#include "graspsynth/quality/quality.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -158,7 +159,7 @@ void writeOutputs(const BenchCli& cli, const std::string& dir, const std::vector
                   bench::boxPlotSvg("Best epsilon_l1 of the returned grasps (per run; 0 = none)",
                                     "epsilon_l1", groups("best_epsilon", false), false));
   writeFileAtomic(dir + "/candidates_per_second.svg",
-                  bench::barChartSvg("Candidates evaluated per second (median, IQR whisker)",
+                  bench::barChartSvg("Candidates evaluated per second (median over runs, IQR whisker)",
                                      "candidates / s", groups("candidates_per_s", false)));
 }
 
@@ -173,6 +174,10 @@ int runBench(const BenchCli& cli) {
   base.time_limit = cli.time_limit;
   base.max_candidates = cli.max_candidates;
   base.threads = cli.threads;
+  // Returned grasps are re-scored with epsilon_l1 only: the other output metrics are not
+  // reported here, and under the qhull variant epsilon_linf's Minkowski enumeration would take
+  // seconds per grasp and swamp the comparison.
+  base.output_metrics = quality::kForceClosure | quality::kEpsilonL1;
   planner::validate(base);
   std::vector<planner::Hand> hands;
   for (const auto& h : cli.hands) {

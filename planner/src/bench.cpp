@@ -595,7 +595,7 @@ double niceStep(double range, int target) {
 }
 
 struct Canvas {
-  double width = 0, height = 420, left = 80, plot_w = 0;
+  double width = 0, height = 430, left = 80, plot_w = 0;
   std::ostringstream svg;
 };
 
@@ -652,10 +652,30 @@ Axis drawFrame(Canvas& c, const std::string& title, const std::string& y_label,
   return ax;
 }
 
-void groupLabel(Canvas& c, double x, const Axis& ax, const std::string& label, const std::string& sub) {
+// Label, sublabel and the count line under a group.
+void groupLabel(Canvas& c, double x, const Axis& ax, const std::string& label, const std::string& sub,
+                const std::string& count) {
   c.svg << "<text x=\"" << x << "\" y=\"" << ax.bottom + 18 << "\" text-anchor=\"middle\">" << xmlEscape(label)
-        << "</text>\n<text x=\"" << x << "\" y=\"" << ax.bottom + 34
-        << "\" text-anchor=\"middle\" font-size=\"10\" fill=\"#555\">" << xmlEscape(sub) << "</text>\n";
+        << "</text>\n";
+  double y = ax.bottom + 33;
+  for (const std::string& line : {sub, count}) {
+    if (line.empty()) continue;
+    c.svg << "<text x=\"" << x << "\" y=\"" << y << "\" text-anchor=\"middle\" font-size=\"10\" fill=\"#555\">"
+          << xmlEscape(line) << "</text>\n";
+    y += 13;
+  }
+}
+
+// Colour per distinct label (a variant keeps its colour across hands).
+std::vector<const char*> colorsByLabel(const std::vector<PlotGroup>& groups) {
+  std::vector<std::string> seen;
+  std::vector<const char*> out;
+  for (const PlotGroup& g : groups) {
+    auto it = std::find(seen.begin(), seen.end(), g.label);
+    if (it == seen.end()) it = seen.insert(seen.end(), g.label);
+    out.push_back(kPalette[static_cast<size_t>(it - seen.begin()) % 10]);
+  }
+  return out;
 }
 
 }  // namespace
@@ -663,7 +683,7 @@ void groupLabel(Canvas& c, double x, const Axis& ax, const std::string& label, c
 std::string boxPlotSvg(const std::string& title, const std::string& y_label,
                        const std::vector<PlotGroup>& groups, bool log_scale) {
   Canvas c;
-  const double slot = 110;
+  const double slot = std::max(110.0, 450.0 / static_cast<double>(std::max<size_t>(1, groups.size())));
   c.plot_w = slot * std::max<size_t>(1, groups.size());
   c.width = std::max(560.0, c.left + c.plot_w + 30);  // room for the title
   std::vector<std::vector<double>> kept(groups.size());
@@ -679,18 +699,18 @@ std::string boxPlotSvg(const std::string& title, const std::string& y_label,
       all.push_back(v);
     }
   const Axis ax = drawFrame(c, title, y_label, all, log_scale, !log_scale);
+  const auto colors = colorsByLabel(groups);
   for (size_t g = 0; g < groups.size(); ++g) {
     const double xc = c.left + slot * (static_cast<double>(g) + 0.5);
-    const char* color = kPalette[g % 10];
-    std::string sub = groups[g].sublabel + (groups[g].sublabel.empty() ? "" : ", ") + "n=" +
-                      std::to_string(kept[g].size());
-    if (dropped[g]) sub += ", " + std::to_string(dropped[g]) + " none";
-    groupLabel(c, xc, ax, groups[g].label, sub);
+    const char* color = colors[g];
+    std::string n = "n=" + std::to_string(kept[g].size());
+    if (dropped[g]) n += ", " + std::to_string(dropped[g]) + " none";
+    groupLabel(c, xc, ax, groups[g].label, groups[g].sublabel, n);
     if (kept[g].empty()) continue;
     const Stat s = statOf(kept[g]);
     const double mn = *std::min_element(kept[g].begin(), kept[g].end());
     const double mx = *std::max_element(kept[g].begin(), kept[g].end());
-    const double hw = slot * 0.28;
+    const double hw = std::min(slot * 0.28, 32.0);
     c.svg << "<g class=\"box\" data-label=\"" << xmlEscape(groups[g].label) << "\">\n"
           << "<line x1=\"" << xc << "\" y1=\"" << ax.map(mn) << "\" x2=\"" << xc << "\" y2=\"" << ax.map(mx)
           << "\" stroke=\"" << color << "\"/>\n"
@@ -714,7 +734,7 @@ std::string boxPlotSvg(const std::string& title, const std::string& y_label,
 std::string barChartSvg(const std::string& title, const std::string& y_label,
                         const std::vector<PlotGroup>& groups) {
   Canvas c;
-  const double slot = 110;
+  const double slot = std::max(110.0, 450.0 / static_cast<double>(std::max<size_t>(1, groups.size())));
   c.plot_w = slot * std::max<size_t>(1, groups.size());
   c.width = std::max(560.0, c.left + c.plot_w + 30);  // room for the title
   std::vector<Stat> stats;
@@ -727,16 +747,16 @@ std::string barChartSvg(const std::string& title, const std::string& y_label,
     if (!v.empty()) all.push_back(stats.back().q3);
   }
   const Axis ax = drawFrame(c, title, y_label, all, false, true);
+  const auto colors = colorsByLabel(groups);
   for (size_t g = 0; g < groups.size(); ++g) {
     const double xc = c.left + slot * (static_cast<double>(g) + 0.5);
     const Stat& s = stats[g];
-    groupLabel(c, xc, ax, groups[g].label,
-               groups[g].sublabel + (groups[g].sublabel.empty() ? "" : ", ") + "n=" + std::to_string(s.n));
+    groupLabel(c, xc, ax, groups[g].label, groups[g].sublabel, "n=" + std::to_string(s.n));
     if (s.n == 0) continue;
-    const double hw = slot * 0.3;
+    const double hw = std::min(slot * 0.3, 36.0);
     c.svg << "<g class=\"bar\" data-label=\"" << xmlEscape(groups[g].label) << "\">\n"
           << "<rect x=\"" << xc - hw << "\" y=\"" << ax.map(s.median) << "\" width=\"" << 2 * hw << "\" height=\""
-          << std::max(0.0, ax.map(0.0) - ax.map(s.median)) << "\" fill=\"" << kPalette[g % 10] << "\"/>\n"
+          << std::max(0.0, ax.map(0.0) - ax.map(s.median)) << "\" fill=\"" << colors[g] << "\"/>\n"
           << "<line x1=\"" << xc << "\" y1=\"" << ax.map(s.q1) << "\" x2=\"" << xc << "\" y2=\"" << ax.map(s.q3)
           << "\" stroke=\"black\"/>\n"
           << "<text x=\"" << xc << "\" y=\"" << ax.map(s.q3) - 5 << "\" text-anchor=\"middle\" font-size=\"10\">"
