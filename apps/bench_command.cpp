@@ -214,7 +214,15 @@ int runBench(const BenchCli& cli) {
     writeFileAtomic(csv, c);
   }
   std::set<std::string> done;
-  for (const auto& r : records) done.insert(bench::recordKey(r));
+  long other_budget = 0;
+  for (const auto& r : records) {
+    done.insert(bench::recordKey(r));
+    other_budget += r.time_limit != base.time_limit || r.max_candidates != base.max_candidates ||
+                    r.threads != base.threads;
+  }
+  if (other_budget > 0)  // the resume key does not include the budget: say so, keep them
+    std::cerr << "graspsynth bench: warning: " << other_budget << " kept runs used another "
+              << "--time-limit/--max-candidates/--threads; the summary mixes budgets\n";
   std::ofstream jout(jsonl, std::ios::app), cout_(csv, std::ios::app);
   if (!jout || !cout_)
     throw std::invalid_argument("--out: " + cli.out + ": cannot append to the record files (" +
