@@ -113,23 +113,32 @@ class InnerPolytope {
     const Eigen::Index n = C.cols();
     if (n < D + 1) return false;
     std::array<Eigen::Index, D + 1> chosen{};
-    // First: the candidate farthest from the candidates' mean.
-    const Vec<D> mean = C.rowwise().mean();
-    Eigen::Index best = 0;
-    (C.colwise() - mean).colwise().squaredNorm().maxCoeff(&best);
-    chosen[0] = best;
+    // First: the candidate farthest from the candidates' mean. Fixed-size loops: this runs once
+    // per call and must not allocate.
+    Vec<D> mean = Vec<D>::Zero();
+    for (Eigen::Index j = 0; j < n; ++j) mean += C.col(j);
+    mean /= static_cast<double>(n);
+    double far_d = -1;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double d = (C.col(j) - mean).squaredNorm();
+      if (d > far_d) far_d = d, chosen[0] = j;
+    }
     // Residuals of every candidate against the affine hull of the chosen ones, updated by one
     // projection per round (modified Gram-Schmidt).
     const double rank_tol = kRankTol * scale_;
     res_.resize(D, n);
-    res_ = C.colwise() - C.col(chosen[0]);
+    for (Eigen::Index j = 0; j < n; ++j) res_.col(j) = C.col(j) - C.col(chosen[0]);
     for (int r = 0; r < D; ++r) {
+      double best_d = -1;
       Eigen::Index far = 0;
-      const double best_d = res_.colwise().squaredNorm().maxCoeff(&far);
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double d = res_.col(j).squaredNorm();
+        if (d > best_d) best_d = d, far = j;
+      }
       if (!(std::sqrt(best_d) > rank_tol)) return false;
       chosen[r + 1] = far;
       const Vec<D> q = res_.col(far) / std::sqrt(best_d);
-      res_ -= q * (q.transpose() * res_);
+      for (Eigen::Index j = 0; j < n; ++j) res_.col(j) -= q.dot(res_.col(j)) * q;
     }
     for (int i = 0; i <= D; ++i) {
       pts_.push_back(C.col(chosen[i]));
@@ -139,6 +148,11 @@ class InnerPolytope {
     for (int i = 0; i <= D; ++i) interior_ += pts_[i];
     interior_ /= (D + 1);
     // Facet i omits vertex i; its neighbour across the ridge omitting vertex j is facet j.
+    // Normals from one inverse: with M = [v_1 - v_0 ... v_D - v_0], row i-1 of M^-1 is normal to
+    // the facet omitting v_i, and minus the sum of the rows to the facet omitting v_0.
+    Eigen::Matrix<double, D, D> M;
+    for (int i = 1; i <= D; ++i) M.col(i - 1) = pts_[i] - pts_[0];
+    const Eigen::Matrix<double, D, D> Minv = M.partialPivLu().inverse();
     for (int i = 0; i <= D; ++i) {
       Facet f;
       int s = 0;
@@ -148,7 +162,15 @@ class InnerPolytope {
         f.nb[s] = j;
         ++s;
       }
-      makeFacet(f);
+      Vec<D> nrm = i == 0 ? Vec<D>(-Minv.colwise().sum().transpose()) : Vec<D>(Minv.row(i - 1).transpose());
+      const double len = nrm.norm();
+      if (!(len > 0) || !std::isfinite(len)) throw Inconsistent{};
+      nrm /= len;
+      double b = nrm.dot(pts_[f.v[0]]);
+      if (nrm.dot(interior_) > b) nrm = -nrm, b = -b;
+      f.n = nrm;
+      f.b = b;
+      f.alive = true;
       facets_.push_back(f);
       push(static_cast<int>(facets_.size()) - 1);
     }
@@ -229,33 +251,18 @@ class InnerPolytope {
         }
         if (!found) throw Inconsistent{};
         facets_.push_back(nf);
+        // Facet vertex lists stay sorted (the new point has the largest index), so the key of the
+        // ridge opposite v[u] is the other D-2 indices in order, packed 16 bits each.
         for (int u = 0; u < D - 1; ++u) {
-          // Key: the ridge's other D-2 vertex indices, sorted, packed 16 bits each.
-          std::array<int, (D > 2 ? D - 2 : 1)> k{};
-          int w = 0;
-          for (int z = 0; z < D - 1; ++z)
-            if (z != u) k[w++] = nf.v[z];
-          for (int a = 1; a < D - 2; ++a)  // insertion sort of D-2 <= 4 indices
-            for (int c = a; c > 0 && k[c - 1] > k[c]; --c) std::swap(k[c - 1], k[c]);
           std::uint64_t key = 0;
-          for (int z = 0; z < D - 2; ++z) key = (key << 16) | static_cast<std::uint64_t>(k[z]);
+          for (int z = 0; z < D - 1; ++z)
+            if (z != u) key = (key << 16) | static_cast<std::uint64_t>(nf.v[z]);
           ridges_.push_back({key, id, u});
         }
       }
     }
     for (int f : visible_) facets_[f].alive = false;
-    // Link the new facets to each other: each ridge key appears exactly twice.
-    std::sort(ridges_.begin(), ridges_.end(),
-              [](const Ridge& a, const Ridge& b) { return a.key < b.key; });
-    if (ridges_.size() % 2 != 0) throw Inconsistent{};
-    for (std::size_t i = 0; i < ridges_.size(); i += 2) {
-      const Ridge& a = ridges_[i];
-      const Ridge& b = ridges_[i + 1];
-      if (a.key != b.key || (i + 2 < ridges_.size() && ridges_[i + 2].key == a.key))
-        throw Inconsistent{};
-      facets_[a.facet].nb[a.slot] = b.facet;
-      facets_[b.facet].nb[b.slot] = a.facet;
-    }
+    linkNewFacets();
     for (int id = first_new; id < static_cast<int>(facets_.size()); ++id) push(id);
     if (facets_.size() > 2000000) throw Inconsistent{};
   }
@@ -265,6 +272,13 @@ class InnerPolytope {
     std::uint64_t key;
     int facet;
     int slot;
+  };
+  struct Slot {
+    std::uint64_t key = 0;
+    int facet = 0;
+    int facet_slot = 0;
+    unsigned stamp = 0;
+    bool matched = false;
   };
 
   void makeFacet(Facet& f) const {
@@ -317,6 +331,38 @@ class InnerPolytope {
     f.alive = true;
   }
 
+  // Links the new facets to each other: each ridge key must appear exactly twice. An
+  // open-addressing table, stamped per call so it never needs clearing.
+  void linkNewFacets() {
+    std::size_t size = 16;
+    while (size < 2 * ridges_.size()) size *= 2;
+    if (table_.size() < size) table_.assign(size, Slot{});
+    else size = table_.size();
+    ++stamp_;
+    const std::size_t mask = size - 1;
+    std::size_t open = 0;
+    for (const Ridge& r : ridges_) {
+      std::size_t h = static_cast<std::size_t>((r.key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+      for (;; h = (h + 1) & mask) {
+        Slot& slot = table_[h];
+        if (slot.stamp != stamp_) {  // empty: the first of the pair
+          slot = {r.key, r.facet, r.slot, stamp_, false};
+          ++open;
+          break;
+        }
+        if (slot.key == r.key) {
+          if (slot.matched) throw Inconsistent{};  // a third facet on one ridge
+          facets_[slot.facet].nb[slot.facet_slot] = r.facet;
+          facets_[r.facet].nb[r.slot] = slot.facet;
+          slot.matched = true;
+          --open;
+          break;
+        }
+      }
+    }
+    if (open != 0) throw Inconsistent{};
+  }
+
   void push(int f) {
     heap_.emplace_back(facets_[f].b, f);
     std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
@@ -329,6 +375,8 @@ class InnerPolytope {
   std::vector<int> visible_, stack_;
   std::vector<char> mark_;
   std::vector<Ridge> ridges_;
+  std::vector<Slot> table_;
+  unsigned stamp_ = 0;
   Eigen::Matrix<double, D, Eigen::Dynamic> res_;
   Vec<D> interior_ = Vec<D>::Zero();
   double scale_ = 1.0;
