@@ -19,6 +19,7 @@
 #include <cstring>
 #include <map>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,9 @@ const std::vector<Grasp>& pool(const Config& config) {
   static std::map<std::string, std::vector<Grasp>> pools;
   std::vector<Grasp>& grasps = pools[config.name()];
   if (!grasps.empty()) return grasps;
+  // Two hard point contacts are never force-closure (no torque about the line joining them):
+  // refuse instead of sampling forever.
+  if (config.m < 3 && !config.soft) throw std::invalid_argument("pool: " + config.name());
   std::mt19937_64 rng(1000 * config.m + config.k + (config.soft ? 7 : 0));
   q::WrenchOptions options;
   options.cone_edges = config.k;
@@ -129,7 +133,7 @@ void registerAll() {
     });
   }
   // L-infinity: the reference hulls the whole Minkowski sum (hundreds of thousands of facets).
-  for (const Config& c : {Config{2, 8}, Config{3, 4}, Config{3, 8}}) {
+  for (const Config& c : {Config{2, 8, true}, Config{3, 4}, Config{3, 8}}) {
     registerCase("epsilon_linf", "fast", c, [](const Grasp& g, int) { return q::epsilonLinfFast(g.set); });
     registerCase("epsilon_linf", "qhull", c, [](const Grasp& g, int) { return q::epsilonLinfQhull(g.set, 200000); });
   }
