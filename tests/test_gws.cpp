@@ -315,3 +315,18 @@ TEST(Quality, SampledEpsilonIsZeroWhenNotForceClosure) {
   q.metrics = kEpsilonSampled;
   EXPECT_EQ(evaluate(s, q).epsilon_sampled, 0.0);
 }
+
+TEST(Quality, DefaultSetSkipsHugeLinfHullsWithANote) {
+  std::mt19937_64 rng(31);
+  auto cs = randomSphereGrasp(rng, 4, 0.5);  // (8+1)^4 Minkowski candidates: beyond the default
+  QualityOptions q;
+  q.metrics = kVolumeLinf | kEpsilonLinf;
+  const QualityResult r = evaluate(cs, WrenchOptions{}, q);
+  EXPECT_FALSE(r.computed & kVolumeLinf);
+  EXPECT_TRUE(r.computed & kEpsilonLinf);  // the fast path needs no hull
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_EQ(r.notes[0].rfind("volume_linf skipped: ", 0), 0u) << r.notes[0];
+  q.explicit_metrics = true;
+  q.max_hull_points = 500;  // explicit: an error instead of a note
+  EXPECT_THROW(evaluate(cs, WrenchOptions{}, q), std::invalid_argument);
+}

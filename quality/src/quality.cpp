@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -156,9 +157,12 @@ QualityResult evaluate(const WrenchSet& set, const QualityOptions& options) {
   const WrenchSet& sete = options.wrench_metric ? setm : set;
 
   // Metrics needing a hull beyond the Qhull limits are skipped (default set) or rejected.
+  const long hull_points = options.explicit_metrics ? options.max_hull_points
+                                                    : std::min(options.max_hull_points, options.default_hull_points);
   auto skip = [&](Metric m, const std::string& why) {
     if (options.explicit_metrics) throw std::invalid_argument(std::string(metricName(m)) + ": " + why);
-    r.notes.push_back(std::string(metricName(m)) + " skipped: " + why);
+    r.notes.push_back(std::string(metricName(m)) + " skipped: " + why +
+                      " (name it in --metrics to compute it up to the larger limit)");
   };
 
   if (want & (kForceClosure | kEpsilonL1)) {
@@ -174,7 +178,7 @@ QualityResult evaluate(const WrenchSet& set, const QualityOptions& options) {
   }
   if (want & kEpsilonLinf) {
     try {
-      r.epsilon_linf = qhull ? epsilonLinfQhull(sete, options.max_hull_points) : epsilonLinfFast(sete);
+      r.epsilon_linf = qhull ? epsilonLinfQhull(sete, hull_points) : epsilonLinfFast(sete);
       r.computed |= kEpsilonLinf;
     } catch (const std::invalid_argument& e) {
       skip(kEpsilonLinf, e.what());
@@ -191,7 +195,7 @@ QualityResult evaluate(const WrenchSet& set, const QualityOptions& options) {
   }
   if (want & kVolumeLinf) {
     try {
-      r.volume_linf = volumeLinf(set, options.max_hull_points);
+      r.volume_linf = volumeLinf(set, hull_points);
       r.computed |= kVolumeLinf;
     } catch (const std::invalid_argument& e) {
       skip(kVolumeLinf, e.what());

@@ -44,8 +44,12 @@ struct QualityOptions {
   std::optional<Eigen::MatrixXd> wrench_metric;
   int epsilon_samples = 1000;
   unsigned long seed = 0;
-  /// Largest point set the Qhull / Minkowski enumeration may build.
+  /// Largest point set the Qhull / Minkowski enumeration may build for metrics named
+  /// explicitly.
   long max_hull_points = 200000;
+  /// The same limit for the default metric set: the Qhull hull of the L-infinity GWS costs
+  /// ~0.3 s at 3 x 8 and ~10 s at 4 x 8, so by default it is only built for small grasps.
+  long default_hull_points = 1000;
   /// When false (the default metric set), a metric whose reference computation would exceed
   /// max_hull_points is skipped with a note; when true (metrics named explicitly), that is an
   /// error (std::invalid_argument).
