@@ -460,7 +460,6 @@ std::vector<SummaryRow> summarize(const std::vector<RunRecord>& records) {
     by_hv[hv].push_back(rows.size());
     rows.push_back(row);
   }
-  const size_t per_mesh = rows.size();
   for (const std::string& hv : hv_order) {
     SummaryRow agg;
     agg.mesh = "ALL";
@@ -478,7 +477,6 @@ std::vector<SummaryRow> summarize(const std::vector<RunRecord>& records) {
     }
     rows.push_back(agg);
   }
-  (void)per_mesh;
   return rows;
 }
 
