@@ -22,6 +22,11 @@ target_compile_options(graspsynth_warnings INTERFACE -Wall -Wextra)
 if(GRASPSYNTH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen switches to its own aligned malloc when __SANITIZE_ADDRESS__ is defined, while the
+  # prebuilt OMPL and FCL libraries use plain malloc: blocks allocated in one and freed in the
+  # other abort ("free on address which was not malloc()-ed"). ASan's malloc is 16-byte aligned,
+  # so keep Eigen on plain malloc everywhere.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
