@@ -34,8 +34,11 @@ struct PlanCli {
   std::string output_metrics;
   std::string support_plane;
   int num_grasps = 10;
-  double time_limit = 2.0;
-  long max_candidates = 20000;
+  // The candidate count is the default budget, so the same inputs and seed give the same
+  // grasps; the time limit is a safety cap (a run it stops is reproducible only through
+  // --max-candidates = candidates_evaluated, as stderr then says).
+  double time_limit = 30.0;
+  long max_candidates = 5000;
   int threads = 1;
   unsigned long long seed = 1;
   int cone_edges = 8;
@@ -97,6 +100,10 @@ int runPlan(const PlanCli& cli) {
                                ? planner::graspsToJson(hand, options, result, info)
                                : planner::graspsToTable(hand, options, result, info);
   writeOutput(cli.out, text);
+  if (result.stop_reason == "time_limit")
+    std::cerr << "graspsynth: note: --time-limit stopped the search after " << result.candidates_evaluated
+              << " candidates; rerun with --max-candidates " << result.candidates_evaluated
+              << " --time-limit 0 to reproduce this output exactly\n";
   if (result.grasps.empty()) {
     std::string why;
     if (result.force_closure_count == 0) {
@@ -134,8 +141,8 @@ void addPlanCommand(CLI::App& app, Runner& runner) {
   sub->add_option("--output-metrics", cli->output_metrics,
                   "metrics reported per grasp (default all but volume_linf; 'all' for every one)");
   sub->add_option("--num-grasps", cli->num_grasps, "grasps to output (default 10)");
-  sub->add_option("--time-limit", cli->time_limit, "search budget in seconds, <= 0: none (default 2)");
-  sub->add_option("--max-candidates", cli->max_candidates, "candidate budget (default 20000)");
+  sub->add_option("--time-limit", cli->time_limit, "safety cap on the search time in seconds, <= 0: none (default 30)");
+  sub->add_option("--max-candidates", cli->max_candidates, "candidate budget, the reproducible stop (default 5000)");
   sub->add_option("--threads", cli->threads, "worker threads (default 1)");
   sub->add_option("--seed", cli->seed, "random seed (default 1)");
   sub->add_option("--cone-edges", cli->cone_edges, "friction cone edges (default 8)");
