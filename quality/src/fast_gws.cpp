@@ -86,6 +86,35 @@ struct MinkowskiSupport {
   }
 };
 
+// Gauss-Jordan inverse with partial pivoting, fixed size (Eigen's 6x6 inverse goes through a
+// generic LU that costs several times more). M is well conditioned here: its columns were chosen
+// to be far from each other's span.
+template <int D>
+Eigen::Matrix<double, D, D> invert(Eigen::Matrix<double, D, D> A) {
+  Eigen::Matrix<double, D, D> X = Eigen::Matrix<double, D, D>::Identity();
+  for (int c = 0; c < D; ++c) {
+    int piv = c;
+    for (int r = c + 1; r < D; ++r)
+      if (std::abs(A(r, c)) > std::abs(A(piv, c))) piv = r;
+    if (!(std::abs(A(piv, c)) > 0)) throw Inconsistent{};
+    if (piv != c) {
+      A.row(c).swap(A.row(piv));
+      X.row(c).swap(X.row(piv));
+    }
+    const double inv = 1.0 / A(c, c);
+    A.row(c) *= inv;
+    X.row(c) *= inv;
+    for (int r = 0; r < D; ++r) {
+      if (r == c) continue;
+      const double f = A(r, c);
+      if (f == 0) continue;
+      A.row(r) -= f * A.row(c);
+      X.row(r) -= f * X.row(c);
+    }
+  }
+  return X;
+}
+
 template <int D>
 class InnerPolytope {
  public:
@@ -152,7 +181,7 @@ class InnerPolytope {
     // the facet omitting v_i, and minus the sum of the rows to the facet omitting v_0.
     Eigen::Matrix<double, D, D> M;
     for (int i = 1; i <= D; ++i) M.col(i - 1) = pts_[i] - pts_[0];
-    const Eigen::Matrix<double, D, D> Minv = M.partialPivLu().inverse();
+    const Eigen::Matrix<double, D, D> Minv = invert(M);
     for (int i = 0; i <= D; ++i) {
       Facet f;
       int s = 0;
