@@ -194,12 +194,7 @@ class InnerPolytope {
       Vec<D> nrm = i == 0 ? Vec<D>(-Minv.colwise().sum().transpose()) : Vec<D>(Minv.row(i - 1).transpose());
       const double len = nrm.norm();
       if (!(len > 0) || !std::isfinite(len)) throw Inconsistent{};
-      nrm /= len;
-      double b = nrm.dot(pts_[f.v[0]]);
-      if (nrm.dot(interior_) > b) nrm = -nrm, b = -b;
-      f.n = nrm;
-      f.b = b;
-      f.alive = true;
+      setPlane(f, nrm / len, pts_[f.v[0]]);
       facets_.push_back(f);
       push(static_cast<int>(facets_.size()) - 1);
     }
@@ -323,14 +318,17 @@ class InnerPolytope {
     }
     const double len = n.norm();
     if (!(len > 0)) throw Inconsistent{};
-    n /= len;
-    double b = n.dot(v0);
-    if (n.dot(interior_) > b) {
-      n = -n;
-      b = -b;
+    setPlane(f, n / len, v0);
+  }
+
+  // Sets the facet's plane from a unit normal and a point on it, oriented away from the interior.
+  void setPlane(Facet& f, const Vec<D>& unit_normal, const Vec<D>& on_plane) const {
+    f.n = unit_normal;
+    f.b = unit_normal.dot(on_plane);
+    if (unit_normal.dot(interior_) > f.b) {
+      f.n = -f.n;
+      f.b = -f.b;
     }
-    f.n = n;
-    f.b = b;
     f.alive = true;
   }
 
@@ -349,15 +347,7 @@ class InnerPolytope {
       makeFacet(f);
       return;
     }
-    n /= len;
-    double b = n.dot(r0);
-    if (n.dot(interior_) > b) {
-      n = -n;
-      b = -b;
-    }
-    f.n = n;
-    f.b = b;
-    f.alive = true;
+    setPlane(f, n / len, r0);
   }
 
   // Links the new facets to each other: each ridge key must appear exactly twice. An
