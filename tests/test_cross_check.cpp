@@ -76,7 +76,9 @@ void crossCheck(int m, int cases, unsigned seed) {
     // The Qhull force-closure test builds the hull again: check it on a subset.
     const bool fq = i % 10 == 0 ? forceClosureQhull(s.wrenches) : eq > 0;
     // Force closure may differ only when the origin is within tolerance of the boundary.
-    if (ff != fq) EXPECT_LT(std::max(ef, eq), 1e-8 * scale) << what << " force_closure";
+    if (ff != fq) {
+      EXPECT_LT(std::max(ef, eq), 1e-8 * scale) << what << " force_closure";
+    }
     fc_count += fq;
     if (fq && i % 5 == 0) {
       Eigen::VectorXd u = Eigen::VectorXd::Random(6);
@@ -88,7 +90,9 @@ void crossCheck(int m, int cases, unsigned seed) {
       expectAgree(epsilonLinfFast(s), epsilonLinfQhull(s, 200000), scale, what + " epsilon_linf");
     }
   }
-  if (cases >= 100) EXPECT_GT(fc_count, m == 2 ? cases / 100 : cases / 10) << "too few force-closure grasps exercised";
+  if (cases >= 100) {
+    EXPECT_GT(fc_count, m == 2 ? cases / 100 : cases / 10) << "too few force-closure grasps exercised";
+  }
 }
 
 }  // namespace

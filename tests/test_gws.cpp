@@ -1,5 +1,6 @@
 // The fast exact GWS path: closed forms and properties over seeded random grasps.
 #include "graspsynth/quality/quality.hpp"
+#include "polytopes.hpp"
 #include "random_grasps.hpp"
 
 #include <gtest/gtest.h>
@@ -7,24 +8,13 @@
 #include <cmath>
 
 using namespace graspsynth::quality;
+using graspsynth::testing::crossPolytope;
+using graspsynth::testing::hypercube;
 using graspsynth::testing::randomGeneralGrasp;
 using graspsynth::testing::randomPose;
 using graspsynth::testing::randomSphereGrasp;
 
 namespace {
-
-Eigen::MatrixXd crossPolytope(int dim) {
-  Eigen::MatrixXd W(dim, 2 * dim);
-  W << Eigen::MatrixXd::Identity(dim, dim), -Eigen::MatrixXd::Identity(dim, dim);
-  return W;
-}
-
-Eigen::MatrixXd hypercube(int dim) {
-  Eigen::MatrixXd W(dim, 1 << dim);
-  for (int j = 0; j < (1 << dim); ++j)
-    for (int i = 0; i < dim; ++i) W(i, j) = (j >> i) & 1 ? 1.0 : -1.0;
-  return W;
-}
 
 // Planar two-finger antipodal grasp at (+-1, 0): epsilon = mu / sqrt(2 + mu^2) (the GWS is a
 // regular-ish tetrahedron with all four facets at that distance).
