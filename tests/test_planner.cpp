@@ -83,7 +83,8 @@ int lineCount(const std::string& s) {
 planner::PlanOptions quickOptions(long candidates) {
   planner::PlanOptions o;
   o.time_limit = 0;
-  o.max_candidates = sanitized() ? std::max(64L, candidates / 4) : candidates;
+  // Sanitized builds run ~10x slower; half the budget still leaves the refinement rounds in.
+  o.max_candidates = sanitized() ? std::max(64L, candidates / 2) : candidates;
   o.num_grasps = 5;
   o.seed = 3;
   return o;
