@@ -4,6 +4,8 @@
 #include "graspsynth/planner/bench.hpp"
 #include "graspsynth/planner/hand.hpp"
 
+#include "cli_runner.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -25,6 +27,10 @@ namespace bench = planner::bench;
 
 namespace {
 
+using graspsynth::testing::CliResult;
+using graspsynth::testing::runGraspsynth;
+using graspsynth::testing::slurp;
+
 const std::string kSource = GRASPSYNTH_SOURCE_DIR;
 const std::string kBinary = GRASPSYNTH_BINARY_DIR;
 const std::string kYcb = kSource + "/../shared/meshes/ycb-like";
@@ -38,29 +44,7 @@ std::string tempDir(const std::string& name) {
   return dir.string();
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct CliResult {
-  int code = -1;
-  std::string out, err;
-};
-
-CliResult runCli(const std::string& args) {
-  const std::string dir = tempDir("cli");
-  const std::string out = dir + "/stdout", err = dir + "/stderr";
-  const std::string cmd = kBinary + "/bin/graspsynth " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+CliResult runCli(const std::string& args) { return runGraspsynth(args, tempDir("cli")); }
 
 std::vector<std::string> lines(const std::string& text) {
   std::vector<std::string> out;

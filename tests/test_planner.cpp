@@ -9,6 +9,8 @@
 #include "graspsynth/planner/planner.hpp"
 #include "graspsynth/quality/quality.hpp"
 
+#include "cli_runner.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -30,6 +32,10 @@ using planner::Hand;
 
 namespace {
 
+using graspsynth::testing::CliResult;
+using graspsynth::testing::runGraspsynth;
+using graspsynth::testing::slurp;
+
 const std::string kSource = GRASPSYNTH_SOURCE_DIR;
 const std::string kBinary = GRASPSYNTH_BINARY_DIR;
 const std::string kFranka = kSource + "/examples/hands/franka_hand.json";
@@ -50,29 +56,7 @@ std::string writeText(const std::string& name, const std::string& text) {
   return path;
 }
 
-struct CliResult {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-CliResult runCli(const std::string& args) {
-  const std::string dir = tempDir();
-  const std::string out = dir + "/cli_stdout", err = dir + "/cli_stderr";
-  const std::string cmd = kBinary + "/bin/graspsynth " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
+CliResult runCli(const std::string& args) { return runGraspsynth(args, tempDir()); }
 
 int lineCount(const std::string& s) {
   int n = 0;
