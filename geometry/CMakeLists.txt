@@ -7,6 +7,7 @@ set(GEOMETRY_SOURCES
   src/sampling.cpp
   src/primitives.cpp
   src/triangle_bvh.cpp
+  src/box_sweep.cpp
   src/proximity.cpp
 )
 add_library(geometry ${GEOMETRY_SOURCES})

@@ -206,6 +206,107 @@ TEST(Proximity, InvariantUnderRotationOfTheObjectFrame) {
   }
 }
 
+// Box sweeps in closed form: a box moving at the unit cube along -x, axis-aligned and turned
+// 30 degrees about z (its x half-extent is then 0.1 cos 30 + 0.15 sin 30).
+TEST(Proximity, SweepClosedForm) {
+  const g::ObjectProximity object(g::makeBox({1, 1, 1}));
+  const g::Shape box = g::Shape::box({0.2, 0.3, 0.4});
+  auto hit = object.sweep(box, at({2, 0.1, 0.2}), {-3, 0, 0}, 5);  // direction need not be unit
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->distance, 2 - 0.5 - 0.1, 1e-12);
+  EXPECT_NEAR(hit->p_object_contact.x(), 0.5, 1e-12);
+  EXPECT_TRUE(hit->n_object.isApprox(Eigen::Vector3d(1, 0, 0), 1e-12));
+  // The contact is on the face patch the box covers.
+  EXPECT_GE(hit->p_object_contact.y(), 0.1 - 0.15 - 1e-9);
+  EXPECT_LE(hit->p_object_contact.y(), 0.1 + 0.15 + 1e-9);
+  EXPECT_GE(hit->p_object_contact.z(), 0.2 - 0.2 - 1e-9);
+  EXPECT_LE(hit->p_object_contact.z(), 0.5 + 1e-9);
+  const double a = M_PI / 6;
+  Eigen::Isometry3d X = at({2, 0, 0});
+  X.linear() = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  hit = object.sweep(box, X, {-1, 0, 0}, 5);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->distance, 1.5 - (0.1 * std::cos(a) + 0.15 * std::sin(a)), 1e-12);
+  // The leading edge of the turned box (corner (-0.1, 0.15) of its frame) runs along z.
+  EXPECT_NEAR(hit->p_object_contact.x(), 0.5, 1e-9);
+  EXPECT_NEAR(hit->p_object_contact.y(), 0.15 * std::cos(a) - 0.1 * std::sin(a), 1e-5);
+  // Too short, passing beside, moving away, touching at the start.
+  EXPECT_FALSE(object.sweep(box, at({2, 0.1, 0.2}), {-1, 0, 0}, 1.39));
+  EXPECT_TRUE(object.sweep(box, at({2, 0.1, 0.2}), {-1, 0, 0}, 1.4));
+  EXPECT_FALSE(object.sweep(box, at({2, 0.66, 0}), {-1, 0, 0}, 5));
+  EXPECT_FALSE(object.sweep(box, at({2, 0, 0}), {1, 0, 0}, 5));
+  hit = object.sweep(box, at({0.55, 0, 0}), {0, 1, 0}, 1);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->distance, 0.0);
+  EXPECT_FALSE(object.sweep(box, at({2, 0, 0}), {0, 0, 0}, 5));
+  // Other shapes: conservative advancement to within kSweepTolerance.
+  for (const g::Shape& shape : {g::Shape::sphere(0.1), g::Shape::capsule(0.1, 0.2),
+                                g::Shape::mesh(g::makeBox({0.2, 0.2, 0.2}))}) {
+    hit = object.sweep(shape, at({2, 0, 0.1}), {-1, 0, 0}, 5);
+    ASSERT_TRUE(hit);
+    EXPECT_LE(hit->distance, 1.4 + 1e-9);
+    EXPECT_GE(hit->distance, 1.4 - g::kSweepTolerance - 1e-9);
+    EXPECT_NEAR(hit->p_object_contact.x(), 0.5, 1e-6);
+    EXPECT_TRUE(hit->n_object.isApprox(Eigen::Vector3d(1, 0, 0), 1e-9));
+    EXPECT_FALSE(object.sweep(shape, at({2, 0, 0}), {-1, 0, 0}, 1.3));
+  }
+}
+
+// Random box sweeps at the bundled mug (holes, handle, thin walls), checked against FCL's
+// collision test: free at every sampled point before the contact, in collision just after it,
+// free all the way on a miss; the contact point lies on the mesh and on the box.
+TEST(Proximity, SweepMatchesCollisionChecks) {
+  const g::TriangleMesh mug = g::makeMug();
+  const g::ObjectProximity object(mug);
+  g::SamplingOptions so;
+  so.count = 1000;
+  so.seed = 5;
+  const g::SurfaceSamples samples = g::sampleSurface(mug, so);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  int hits = 0, misses = 0;
+  for (int i = 0; i < samples.points.cols(); ++i) {
+    const Eigen::Vector3d size(0.005 + 0.03 * u01(rng), 0.005 + 0.03 * u01(rng), 0.005 + 0.05 * u01(rng));
+    const g::Shape box = g::Shape::box(size);
+    const Eigen::Vector3d n = samples.normals.col(i);
+    Eigen::Isometry3d X = randomRotation(rng);
+    X.translation() = samples.points.col(i) + (0.04 + 0.03 * u01(rng)) * n;
+    if (object.collides(box, X)) continue;
+    const Eigen::Vector3d d = (-n + 0.6 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng))).normalized();
+    const double max_distance = 0.12;
+    const auto hit = object.sweep(box, X, d, max_distance);
+    auto movedBy = [&](double s) {
+      Eigen::Isometry3d Y = X;
+      Y.translation() += s * d;
+      return Y;
+    };
+    const double end = hit ? hit->distance : max_distance;
+    for (int k = 0; k < 16; ++k)
+      ASSERT_FALSE(object.collides(box, movedBy(std::max(0.0, end * k / 16.0 - 1e-6)))) << i << " " << k;
+    if (!hit) {
+      ++misses;
+      ASSERT_FALSE(object.collides(box, movedBy(max_distance))) << i;
+      continue;
+    }
+    ++hits;
+    ASSERT_TRUE(object.collides(box, movedBy(hit->distance + 2e-4))) << i << " at " << hit->distance;
+    // On the box (within the 1 um patch margin) and on the triangle hit.
+    const Eigen::Vector3d p_box = movedBy(hit->distance).inverse() * hit->p_object_contact;
+    EXPECT_TRUE((p_box.cwiseAbs() - 0.5 * size).maxCoeff() <= 2e-6) << i << " " << p_box.transpose();
+    const Eigen::Vector3d a = mug.vertices.col(mug.triangles(0, hit->triangle));
+    const Eigen::Vector3d b = mug.vertices.col(mug.triangles(1, hit->triangle));
+    const Eigen::Vector3d c = mug.vertices.col(mug.triangles(2, hit->triangle));
+    EXPECT_NEAR(hit->n_object.dot(hit->p_object_contact - a), 0.0, 1e-9) << i;
+    const auto ray = g::raycastAllTriangles(mug, hit->p_object_contact + 1e-7 * hit->n_object,
+                                            -hit->n_object, 2e-7);
+    EXPECT_TRUE(ray) << i;
+    EXPECT_TRUE(hit->n_object.isApprox((b - a).cross(c - a).normalized(), 1e-9)) << i;
+  }
+  EXPECT_GT(hits, 400);
+  EXPECT_GT(misses, 20);
+}
+
 TEST(Proximity, Contains) {
   const g::ObjectProximity mug(g::makeMug());
   EXPECT_TRUE(mug.contains({0.033, 0, 0.05}));   // in the wall

@@ -3,6 +3,7 @@
 #include "graspsynth/geometry/proximity.hpp"
 
 #include "graspsynth/geometry/mass_properties.hpp"
+#include "box_sweep.hpp"
 #include "triangle_bvh.hpp"
 
 #include <fcl/geometry/bvh/BVH_model.h>
@@ -274,6 +275,7 @@ PenetrationResult ObjectProximity::penetration(const Shape& shape,
       out.depth = std::max(0.0, depth);
       out.p_object_contact = c.pos;
       out.normal_object = n;
+      out.triangle = static_cast<int>(c.b1);
     }
   }
   return out;
@@ -290,6 +292,7 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
     out.distance = -pen.depth;
     out.p_object_on_object = pen.p_object_contact;
     out.p_object_on_shape = pen.p_object_contact;
+    out.triangle = pen.triangle;
     return out;
   }
   const BvType bv = impl_->options.distance_bv;
@@ -303,6 +306,7 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
                 X_object_shape, request, result);
   out.distance = std::max(0.0, result.min_distance);
   out.p_object_on_object = result.nearest_points[0];
+  if (result.b1 >= 0 && result.b1 < impl_->mesh.triangles.cols()) out.triangle = result.b1;
   // FCL 0.7 returns the shape's nearest point in the shape frame for BVH-vs-primitive pairs and
   // in the object frame for BVH-vs-BVH: take whichever is consistent with the distance.
   const Eigen::Vector3d local = X_object_shape * result.nearest_points[1];
@@ -311,6 +315,71 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
   const double err_world = std::abs((world - out.p_object_on_object).norm() - out.distance);
   out.p_object_on_shape = err_local <= err_world ? local : world;
   return out;
+}
+
+std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
+                                               const Eigen::Isometry3d& X_object_shape,
+                                               const Eigen::Vector3d& direction_object,
+                                               double max_distance) const {
+  const double len = direction_object.norm();
+  if (!(len > 0.0) || !std::isfinite(len) || !X_object_shape.matrix().allFinite() ||
+      std::isnan(max_distance) || max_distance < 0)
+    return std::nullopt;
+  const Eigen::Vector3d u = direction_object / len;
+  const Eigen::Matrix3Xd& normals = impl_->rays.faceNormals();
+  const Shape::Impl& si = shape.impl();
+  if (si.type == Shape::Type::Box) {
+    const Eigen::Matrix3d R = X_object_shape.linear();
+    const Eigen::Matrix3d Rt = R.transpose();
+    const Eigen::Vector3d c = X_object_shape.translation();
+    const Eigen::Vector3d& h = si.half_extents;
+    const Eigen::Vector3d u_box = Rt * u;
+    const auto hit = impl_->rays.firstSwept(
+        c, u, R.cwiseAbs() * h, max_distance,
+        [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+            double best, double& t) {
+          return internal::sweepBoxTriangle(h, u_box, Rt * (v0 - c), Rt * e1, Rt * e2, best, t);
+        });
+    if (!hit) return std::nullopt;
+    SweepHit out;
+    out.distance = hit->first;
+    out.triangle = hit->second;
+    out.n_object = normals.col(hit->second);
+    const TriangleMesh& m = impl_->mesh;
+    const Eigen::Vector3d a = m.vertices.col(m.triangles(0, hit->second));
+    const Eigen::Vector3d e1 = m.vertices.col(m.triangles(1, hit->second)) - a;
+    const Eigen::Vector3d e2 = m.vertices.col(m.triangles(2, hit->second)) - a;
+    Eigen::Vector3d p_box;
+    // The patch of the first triangle within 1 um of the box at the contact (never empty in
+    // exact arithmetic; the nearest vertex otherwise).
+    if (!internal::boxTrianglePatch(h, out.distance * u_box, Rt * (a - c), Rt * e1, Rt * e2,
+                                    1e-6, p_box)) {
+      p_box = Rt * (a - c);
+      for (const Eigen::Vector3d& v : {Eigen::Vector3d(a + e1), Eigen::Vector3d(a + e2)})
+        if ((Rt * (v - c) - out.distance * u_box).norm() < (p_box - out.distance * u_box).norm())
+          p_box = Rt * (v - c);
+    }
+    out.p_object_contact = c + R * p_box;
+    return out;
+  }
+  // Conservative advancement: moving by less than the distance cannot reach the surface.
+  // A grazing motion that has not come within the tolerance after 200 steps stops where it is.
+  Eigen::Isometry3d X = X_object_shape;
+  double s = 0.0;
+  for (int it = 0;; ++it) {
+    X.translation() = X_object_shape.translation() + s * u;
+    const DistanceResult r = distance(shape, X);
+    if (r.colliding || r.distance <= kSweepTolerance || it == 200) {
+      SweepHit out;
+      out.distance = s;
+      out.p_object_contact = r.p_object_on_object;
+      out.triangle = r.triangle;
+      out.n_object = r.triangle >= 0 ? Eigen::Vector3d(normals.col(r.triangle)) : Eigen::Vector3d(-u);
+      return out;
+    }
+    s += r.distance - 0.5 * kSweepTolerance;
+    if (s > max_distance) return std::nullopt;
+  }
 }
 
 std::optional<RayHit> ObjectProximity::raycast(const Eigen::Vector3d& p_object_origin,

@@ -80,13 +80,15 @@ int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroi
 }
 
 bool TriangleBvh::rayBox(const Node& node, const Eigen::Vector3d& origin,
-                         const Eigen::Vector3d& inv_dir, double t_max, double& t_enter) const {
+                         const Eigen::Vector3d& inv_dir, const Eigen::Vector3d& grow,
+                         double t_max, double& t_enter) const {
   double t0 = 0.0, t1 = t_max;
   for (int k = 0; k < 3; ++k) {
-    double a = (node.lo[k] - origin[k]) * inv_dir[k];
-    double b = (node.hi[k] - origin[k]) * inv_dir[k];
+    const double lo = node.lo[k] - grow[k], hi = node.hi[k] + grow[k];
+    double a = (lo - origin[k]) * inv_dir[k];
+    double b = (hi - origin[k]) * inv_dir[k];
     if (std::isnan(a) || std::isnan(b)) {  // direction 0 and origin on the slab plane
-      if (origin[k] < node.lo[k] || origin[k] > node.hi[k]) return false;
+      if (origin[k] < lo || origin[k] > hi) return false;
       continue;
     }
     if (a > b) std::swap(a, b);
@@ -99,74 +101,32 @@ bool TriangleBvh::rayBox(const Node& node, const Eigen::Vector3d& origin,
 }
 
 // Moeller-Trumbore ("Fast, minimum storage ray/triangle intersection", 1997), closed triangle.
-bool TriangleBvh::rayTriangle(int slot, const Eigen::Vector3d& origin,
-                              const Eigen::Vector3d& direction, double t_max, double& t) const {
-  const Tri& tri = tris_[static_cast<std::size_t>(slot)];
-  const Eigen::Vector3d p = direction.cross(tri.e2);
-  const double det = tri.e1.dot(p);
+bool TriangleBvh::rayTriangle(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                              const Eigen::Vector3d& e2, const Eigen::Vector3d& origin,
+                              const Eigen::Vector3d& direction, double t_max, double& t) {
+  const Eigen::Vector3d p = direction.cross(e2);
+  const double det = e1.dot(p);
   if (det == 0.0) return false;
   const double inv = 1.0 / det;
-  const Eigen::Vector3d s = origin - tri.v0;
+  const Eigen::Vector3d s = origin - v0;
   const double u = s.dot(p) * inv;
   if (u < 0.0 || u > 1.0) return false;
-  const Eigen::Vector3d q = s.cross(tri.e1);
+  const Eigen::Vector3d q = s.cross(e1);
   const double v = direction.dot(q) * inv;
   if (v < 0.0 || u + v > 1.0) return false;
-  t = tri.e2.dot(q) * inv;
+  t = e2.dot(q) * inv;
   return t >= 0.0 && t <= t_max;
 }
 
 std::optional<TriangleBvh::Hit> TriangleBvh::first(const Eigen::Vector3d& origin,
                                                    const Eigen::Vector3d& direction,
                                                    double t_max) const {
-  if (nodes_.empty()) return std::nullopt;
-  const Eigen::Vector3d inv = direction.cwiseInverse();
-  std::optional<Hit> best;
-  double best_t = t_max;
-  struct Entry {
-    int node;
-    double t;
-  };
-  Entry stack[128];
-  int top = 0;
-  double t_root;
-  if (!rayBox(nodes_[0], origin, inv, best_t, t_root)) return std::nullopt;
-  stack[top++] = Entry{0, t_root};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (e.t > best_t) continue;
-    const Node& node = nodes_[static_cast<std::size_t>(e.node)];
-    if (node.count > 0) {
-      for (int s = node.left_or_start; s < node.left_or_start + node.count; ++s) {
-        double t;
-        if (rayTriangle(s, origin, direction, best_t, t)) {
-          best_t = t;
-          const int tri = order_[static_cast<std::size_t>(s)];
-          best = Hit{t, tri, direction.dot(normals_.col(tri))};
-        }
-      }
-      continue;
-    }
-    const int l = e.node + 1, r = node.left_or_start;
-    double tl, tr;
-    const bool hl = rayBox(nodes_[static_cast<std::size_t>(l)], origin, inv, best_t, tl);
-    const bool hr = rayBox(nodes_[static_cast<std::size_t>(r)], origin, inv, best_t, tr);
-    // Push the farther child first so the nearer is popped first.
-    if (hl && hr) {
-      if (tl < tr) {
-        stack[top++] = Entry{r, tr};
-        stack[top++] = Entry{l, tl};
-      } else {
-        stack[top++] = Entry{l, tl};
-        stack[top++] = Entry{r, tr};
-      }
-    } else if (hl) {
-      stack[top++] = Entry{l, tl};
-    } else if (hr) {
-      stack[top++] = Entry{r, tr};
-    }
-  }
-  return best;
+  const auto hit = firstSwept(
+      origin, direction, Eigen::Vector3d::Zero(), t_max,
+      [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+          double best_t, double& t) { return rayTriangle(v0, e1, e2, origin, direction, best_t, t); });
+  if (!hit) return std::nullopt;
+  return Hit{hit->first, hit->second, direction.dot(normals_.col(hit->second))};
 }
 
 }  // namespace graspsynth::geometry::internal

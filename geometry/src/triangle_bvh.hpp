@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace graspsynth::geometry::internal {
@@ -24,6 +25,18 @@ class TriangleBvh {
   /// Nearest hit with 0 <= t <= t_max, std::nullopt when none.
   std::optional<Hit> first(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                            double t_max) const;
+
+  /// Nearest t in [0, t_max] at which a shape moving along origin + t * direction first touches a
+  /// triangle: node boxes are grown by `grow` (the half extents of the shape's axis-aligned box
+  /// about `origin`) and visited nearest entry first; `leaf(triangle, v0, e1, e2, best_t, t)`
+  /// tests one triangle (vertices v0, v0 + e1, v0 + e2) and returns true, setting t <= best_t,
+  /// when it is hit no later than best_t.
+  /// Returns (t, triangle), or std::nullopt when nothing is hit. first() is this with grow = 0.
+  template <class Leaf>
+  std::optional<std::pair<double, int>> firstSwept(const Eigen::Vector3d& origin,
+                                                   const Eigen::Vector3d& direction,
+                                                   const Eigen::Vector3d& grow, double t_max,
+                                                   Leaf&& leaf) const;
 
   /// Calls visit(hit) for every triangle the ray crosses with 0 <= t <= t_max, in no order.
   template <class Visit>
@@ -44,9 +57,10 @@ class TriangleBvh {
 
   int build(int begin, int end, std::vector<Eigen::Vector3d>& centroids);
   bool rayBox(const Node& node, const Eigen::Vector3d& origin, const Eigen::Vector3d& inv_dir,
-              double t_max, double& t_enter) const;
-  bool rayTriangle(int slot, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                   double t_max, double& t) const;
+              const Eigen::Vector3d& grow, double t_max, double& t_enter) const;
+  static bool rayTriangle(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                          const Eigen::Vector3d& e2, const Eigen::Vector3d& origin,
+                          const Eigen::Vector3d& direction, double t_max, double& t);
 
   std::vector<Node> nodes_;
   std::vector<int> order_;  ///< leaf slot -> triangle index
@@ -65,11 +79,12 @@ void TriangleBvh::all(const Eigen::Vector3d& origin, const Eigen::Vector3d& dire
   while (top > 0) {
     const Node& node = nodes_[static_cast<std::size_t>(stack[--top])];
     double t_enter;
-    if (!rayBox(node, origin, inv, t_max, t_enter)) continue;
+    if (!rayBox(node, origin, inv, Eigen::Vector3d::Zero(), t_max, t_enter)) continue;
     if (node.count > 0) {
       for (int s = node.left_or_start; s < node.left_or_start + node.count; ++s) {
         double t;
-        if (rayTriangle(s, origin, direction, t_max, t)) {
+        const Tri& tri = tris_[static_cast<std::size_t>(s)];
+        if (rayTriangle(tri.v0, tri.e1, tri.e2, origin, direction, t_max, t)) {
           const int tri = order_[static_cast<std::size_t>(s)];
           visit(Hit{t, tri, direction.dot(normals_.col(tri))});
         }
@@ -80,6 +95,62 @@ void TriangleBvh::all(const Eigen::Vector3d& origin, const Eigen::Vector3d& dire
       stack[top++] = self + 1;
     }
   }
+}
+
+template <class Leaf>
+std::optional<std::pair<double, int>> TriangleBvh::firstSwept(const Eigen::Vector3d& origin,
+                                                              const Eigen::Vector3d& direction,
+                                                              const Eigen::Vector3d& grow,
+                                                              double t_max, Leaf&& leaf) const {
+  if (nodes_.empty()) return std::nullopt;
+  const Eigen::Vector3d inv = direction.cwiseInverse();
+  std::optional<std::pair<double, int>> best;
+  double best_t = t_max;
+  struct Entry {
+    int node;
+    double t;
+  };
+  Entry stack[128];
+  int top = 0;
+  double t_root;
+  if (!rayBox(nodes_[0], origin, inv, grow, best_t, t_root)) return std::nullopt;
+  stack[top++] = Entry{0, t_root};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.t > best_t) continue;
+    const Node& node = nodes_[static_cast<std::size_t>(e.node)];
+    if (node.count > 0) {
+      for (int s = node.left_or_start; s < node.left_or_start + node.count; ++s) {
+        const Tri& tri = tris_[static_cast<std::size_t>(s)];
+        double t;
+        const int triangle = order_[static_cast<std::size_t>(s)];
+        if (leaf(triangle, tri.v0, tri.e1, tri.e2, best_t, t) && t <= best_t) {
+          best_t = t;
+          best = std::make_pair(t, triangle);
+        }
+      }
+      continue;
+    }
+    const int l = e.node + 1, r = node.left_or_start;
+    double tl, tr;
+    const bool hl = rayBox(nodes_[static_cast<std::size_t>(l)], origin, inv, grow, best_t, tl);
+    const bool hr = rayBox(nodes_[static_cast<std::size_t>(r)], origin, inv, grow, best_t, tr);
+    // Push the farther child first so the nearer is popped first.
+    if (hl && hr) {
+      if (tl < tr) {
+        stack[top++] = Entry{r, tr};
+        stack[top++] = Entry{l, tl};
+      } else {
+        stack[top++] = Entry{l, tl};
+        stack[top++] = Entry{r, tr};
+      }
+    } else if (hl) {
+      stack[top++] = Entry{l, tl};
+    } else if (hr) {
+      stack[top++] = Entry{r, tr};
+    }
+  }
+  return best;
 }
 
 }  // namespace graspsynth::geometry::internal

@@ -70,6 +70,7 @@ struct DistanceResult {
   Eigen::Vector3d p_object_on_object = Eigen::Vector3d::Zero();  ///< nearest point on the object
   Eigen::Vector3d p_object_on_shape = Eigen::Vector3d::Zero();   ///< nearest point on the shape
   bool colliding = false;
+  int triangle = -1;  ///< object triangle of the nearest (or deepest contact) point, -1 unknown
 };
 
 /// Result of penetration(): contact summary when the shape intersects the object. FCL finds the
@@ -82,6 +83,18 @@ struct PenetrationResult {
   Eigen::Vector3d p_object_contact = Eigen::Vector3d::Zero();  ///< contact point of that contact
   Eigen::Vector3d normal_object = Eigen::Vector3d::Zero();     ///< unit, from object into shape
   int contacts = 0;          ///< number of contacts FCL reported (capped by max_contacts)
+  int triangle = -1;         ///< object triangle of that contact
+};
+
+/// Gap at which sweep()'s conservative advancement (shapes other than boxes) stops, m.
+constexpr double kSweepTolerance = 1.0e-5;
+
+/// First contact of a translating shape (sweep()).
+struct SweepHit {
+  double distance = 0.0;  ///< travel along the unit direction to the first contact, m
+  Eigen::Vector3d p_object_contact = Eigen::Vector3d::Zero();  ///< contact point on the object
+  Eigen::Vector3d n_object = Eigen::Vector3d::Zero();  ///< outward unit normal of its triangle
+  int triangle = -1;                                   ///< index into mesh().triangles
 };
 
 /// First hit of a ray on the object surface.
@@ -116,6 +129,17 @@ class ObjectProximity {
   /// the number of contact triangles the depth is taken over).
   PenetrationResult penetration(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
                                 int max_contacts = 16) const;
+
+  /// First contact of `shape` moved from X_object_shape by s * direction (direction need not be
+  /// unit; s in metres along the unit direction), 0 <= s <= max_distance; std::nullopt when the
+  /// path is free. distance = 0 when the shape touches or intersects the object at the start.
+  /// Boxes are exact (separating axes per triangle on the library's AABB tree, nearest entry
+  /// first) and the contact point is the centre of the touching patch on the first triangle.
+  /// Other shapes use conservative advancement on distance() and report the first s found at
+  /// which the shape is within kSweepTolerance of the surface (its nearest point as contact).
+  std::optional<SweepHit> sweep(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
+                                const Eigen::Vector3d& direction_object,
+                                double max_distance) const;
 
   /// First surface hit of the ray p_object_origin + s * direction_object, 0 <= s <= max_distance
   /// (direction need not be unit; s is measured in metres along the unit direction). Hits from

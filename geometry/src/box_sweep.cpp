@@ -1,0 +1,83 @@
+#include "box_sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace graspsynth::geometry::internal {
+
+bool sweepBoxTriangle(const Eigen::Vector3d& h, const Eigen::Vector3d& u,
+                      const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                      const Eigen::Vector3d& e2, double s_max, double& s) {
+  const Eigen::Vector3d v1 = v0 + e1, v2 = v0 + e2;
+  double enter = 0.0, leave = s_max;
+  // Projections overlap at s iff lo <= s (L . u) <= hi.
+  auto overlapOn = [&](const Eigen::Vector3d& L) {
+    const double a = L.dot(v0), b = L.dot(v1), c = L.dot(v2);
+    const double r = std::abs(L.x()) * h.x() + std::abs(L.y()) * h.y() + std::abs(L.z()) * h.z();
+    const double lo = std::min({a, b, c}) - r, hi = std::max({a, b, c}) + r;
+    const double v = L.dot(u);
+    if (v == 0.0) return lo <= 0.0 && hi >= 0.0;
+    double s0 = lo / v, s1 = hi / v;
+    if (v < 0.0) std::swap(s0, s1);
+    enter = std::max(enter, s0);
+    leave = std::min(leave, s1);
+    return enter <= leave;
+  };
+  for (int k = 0; k < 3; ++k)
+    if (!overlapOn(Eigen::Vector3d::Unit(k))) return false;
+  if (!overlapOn(e1.cross(e2))) return false;
+  const Eigen::Vector3d edges[3] = {e1, Eigen::Vector3d(e2 - e1), e2};
+  for (const Eigen::Vector3d& f : edges) {
+    const double f2 = f.squaredNorm();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d L = Eigen::Vector3d::Unit(k).cross(f);
+      // An edge parallel to a box axis gives no axis of its own (the face axes cover it).
+      if (L.squaredNorm() <= 1e-18 * f2) continue;
+      if (!overlapOn(L)) return false;
+    }
+  }
+  s = enter;
+  return true;
+}
+
+bool boxTrianglePatch(const Eigen::Vector3d& h, const Eigen::Vector3d& centre,
+                      const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                      const Eigen::Vector3d& e2, double margin, Eigen::Vector3d& point) {
+  // A triangle clipped by 6 planes has at most 9 vertices.
+  Eigen::Vector3d poly[12], next[12];
+  int n = 3;
+  poly[0] = v0 - centre;
+  poly[1] = v0 + e1 - centre;
+  poly[2] = v0 + e2 - centre;
+  for (int k = 0; k < 3 && n > 0; ++k)
+    for (double side : {1.0, -1.0}) {
+      // Keep side * x_k <= h_k + margin.
+      const double limit = h[k] + margin;
+      int m = 0;
+      for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d& a = poly[i];
+        const Eigen::Vector3d& b = poly[(i + 1) % n];
+        const double da = side * a[k] - limit, db = side * b[k] - limit;
+        if (da <= 0) next[m++] = a;
+        if ((da < 0 && db > 0) || (da > 0 && db < 0)) next[m++] = a + (da / (da - db)) * (b - a);
+      }
+      n = m;
+      std::copy(next, next + n, poly);
+      if (n == 0) break;
+    }
+  if (n == 0) return false;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
+  double area = 0.0;
+  for (int i = 0; i < n; ++i) mean += poly[i];
+  mean /= n;
+  for (int i = 1; i + 1 < n; ++i) {
+    const double a = (poly[i] - poly[0]).cross(poly[i + 1] - poly[0]).norm();
+    sum += a * (poly[0] + poly[i] + poly[i + 1]) / 3.0;
+    area += a;
+  }
+  const double scale = (poly[0] - mean).norm() + margin;
+  point = centre + (area > 1e-12 * scale * scale ? Eigen::Vector3d(sum / area) : mean);
+  return true;
+}
+
+}  // namespace graspsynth::geometry::internal
