@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -140,6 +141,16 @@ double linkRadius(const Hand& hand, int j, int l) {
   return r;
 }
 
+// Only prismatic and fixed joints between the link and the root: the link never turns.
+bool translatingChainToRoot(const Hand& hand, int link) {
+  for (int l = link; l > 0;) {
+    const HandJoint& j = hand.joints()[hand.links()[l].parent_joint];
+    if (j.type != HandJoint::Type::Fixed && j.type != HandJoint::Type::Prismatic) return false;
+    l = j.parent_link;
+  }
+  return true;
+}
+
 bool fixedChainToRoot(const Hand& hand, int link) {
   for (int l = link; l > 0;) {
     const HandJoint& j = hand.joints()[hand.links()[l].parent_joint];
@@ -196,6 +207,15 @@ GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity
           m.links.push_back(static_cast<int>(l));
           m.link_speed.push_back(std::max(b, 1e-9));
         }
+      }
+      m.translates = !m.links.empty();
+      for (int l : m.links) m.translates = m.translates && translatingChainToRoot(hand, l);
+      if (m.translates) {
+        Eigen::VectorXd v_end = v_open;
+        for (size_t i = 0; i < js.size(); ++i) v_end[js[i]] = m.v_closed[i];
+        const auto X0 = hand.linkPosesFromJoints(v_open);
+        const auto X1 = hand.linkPosesFromJoints(v_end);
+        for (int l : m.links) m.link_travel.push_back(X1[l].translation() - X0[l].translation());
       }
       return m;
     };
@@ -326,11 +346,48 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
   Eigen::VectorXd v = hand_.jointValues(cand.pregrasp_joints);
   Eigen::Isometry3d X_object_tcp = X_object_tcp_in;
   std::vector<Eigen::Isometry3d> X;
+  // Shapes of translating movers: where their sweep met the object (object frame, so still
+  // valid after the re-centring below), and the gap left along the sweep after closing.
+  struct Swept {
+    int link, shape;
+    Eigen::Vector3d u;  ///< unit sweep direction, object frame
+    std::optional<geometry::SweepHit> hit;
+    double gap;
+  };
+  std::vector<Swept> swept;
   for (const Mover& m : movers_) {
     auto setT = [&](double t) {
       for (size_t i = 0; i < m.joints.size(); ++i)
         v[m.joints[i]] = m.v_open[i] + t * (m.v_closed[i] - m.v_open[i]);
     };
+    if (m.translates) {
+      // Exact first contact of every moving shape along its straight path, then back off by
+      // half the stop distance.
+      X = hand_.linkPosesFromJoints(v);
+      const size_t first = swept.size();
+      std::vector<double> travel;
+      double t_stop = 1.0;
+      for (size_t i = 0; i < m.links.size(); ++i) {
+        const int l = m.links[i];
+        const Eigen::Vector3d w = X_object_tcp.linear() * m.link_travel[i];
+        const double len = w.norm();
+        if (!(len > 1e-12)) continue;
+        const auto& shapes = hand_.links()[l].shapes;
+        for (size_t k = 0; k < shapes.size(); ++k) {
+          const Eigen::Isometry3d Xs = X_object_tcp * X[l] * shapes[k].X_link_shape;
+          const auto hit = object_.sweep(shapes[k].shape, Xs, w, len);
+          swept.push_back(Swept{l, static_cast<int>(k), w / len, hit, 0.0});
+          travel.push_back(len);
+          if (hit) t_stop = std::min(t_stop, (hit->distance - 0.5 * options_.stop_distance) / len);
+        }
+      }
+      const double t = std::clamp(t_stop, 0.0, 1.0);
+      setT(t);
+      for (size_t i = first; i < swept.size(); ++i)
+        swept[i].gap = swept[i].hit ? swept[i].hit->distance - t * travel[i - first]
+                                    : std::numeric_limits<double>::infinity();
+      continue;
+    }
     double t = 0.0, t_safe = 0.0;
     for (int it = 0; it < options_.max_closing_steps; ++it) {
       setT(t);
@@ -369,27 +426,46 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
     cand.width = cfg.max_width * std::abs(cand.grasp_joints[0] - aj.closed) / std::abs(aj.open - aj.closed);
   }
   X = hand_.linkPosesFromJoints(v);
-  // Contacts: every contact-link shape within contact_tolerance of the surface.
+  // Contacts: every contact-link shape within contact_tolerance of the surface (for translating
+  // fingers: along their sweep, where the closing pressed them).
   for (size_t l = 0; l < hand_.links().size(); ++l) {
     const HandLink& link = hand_.links()[l];
     if (!link.contact) continue;
     std::vector<GraspContact> mine;
-    for (const LinkShape& s : link.shapes) {
+    for (size_t k = 0; k < link.shapes.size(); ++k) {
+      const LinkShape& s = link.shapes[k];
       const Eigen::Isometry3d Xs = X_object_tcp * X[l] * s.X_link_shape;
-      const geometry::DistanceResult r = object_.distance(s.shape, Xs);
-      if (r.colliding || r.distance > options_.contact_tolerance) continue;
       GraspContact c;
+      Eigen::Vector3d dir;  // from the shape towards the contact
+      const auto it = std::find_if(swept.begin(), swept.end(), [&](const Swept& w) {
+        return w.link == static_cast<int>(l) && w.shape == static_cast<int>(k);
+      });
+      if (it != swept.end()) {
+        if (!it->hit || it->gap > options_.contact_tolerance) continue;
+        c.point = it->hit->p_object_contact;
+        c.normal = it->hit->n_object;
+        c.gap = it->gap;
+        dir = it->u;
+      } else {
+        const geometry::DistanceResult r = object_.distance(s.shape, Xs);
+        if (r.colliding || r.distance > options_.contact_tolerance) continue;
+        c.point = r.p_object_on_object;
+        c.gap = r.distance;
+        dir = r.p_object_on_object - r.p_object_on_shape;
+        c.normal = r.triangle >= 0 ? Eigen::Vector3d(object_.faceNormals().col(r.triangle))
+                                   : nearestTriangleNormal(object_, c.point);
+        if (dir.norm() > 1e-7) {  // the face the nearest point is on, seen from the shape
+          const auto hit = object_.raycast(r.p_object_on_shape, dir, dir.norm() + 1e-4);
+          if (hit) c.normal = hit->n_object_hit;
+        }
+      }
       c.link = link.name;
-      c.point = r.p_object_on_object;
-      c.gap = r.distance;
       c.mu = cfg.mu;
       c.model = cfg.contact_model;
       c.torsional_friction = cfg.contact_model == quality::ContactModel::Soft ? cfg.torsional_friction : 0.0;
-      const Eigen::Vector3d dir = r.p_object_on_object - r.p_object_on_shape;
-      bool have_normal = false;
       // Pad patch centre: where the line from the shape centre along the contact direction
       // meets the surface, when that point is also within the tolerance of the pad (flat pads
-      // on flat faces: FCL's nearest point is an arbitrary point of the touching patch).
+      // on flat faces: the nearest or first-contact point is an arbitrary point of the patch).
       if (dir.norm() > 1e-7) {
         const Eigen::Vector3d u = dir.normalized();
         const Eigen::Vector3d centre = Xs.translation();
@@ -400,18 +476,9 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
           if (gap >= -1e-6 && gap <= options_.contact_tolerance) {
             c.point = hit->p_object_hit;
             c.normal = hit->n_object_hit;
-            have_normal = true;
           }
         }
       }
-      if (!have_normal && dir.norm() > 1e-7) {
-        const auto hit = object_.raycast(r.p_object_on_shape, dir, dir.norm() + 1e-4);
-        if (hit) {
-          c.normal = hit->n_object_hit;
-          have_normal = true;
-        }
-      }
-      if (!have_normal) c.normal = nearestTriangleNormal(object_, c.point);
       bool merged = false;
       for (const GraspContact& o : mine)
         merged = merged || (o.point - c.point).norm() < options_.merge_distance;

@@ -113,6 +113,11 @@ class GraspEvaluator {
     std::vector<double> v_open, v_closed;
     std::vector<int> links;     ///< links whose pose depends on the mover's joints
     std::vector<double> link_speed;  ///< per link: max point speed per unit t [m]
+    /// Every moved link only translates (only prismatic and fixed joints up to the root): the
+    /// mover closes by sweeping its shapes along link_travel (TCP frame, t = 0 -> 1) instead of
+    /// conservative advancement.
+    bool translates = false;
+    std::vector<Eigen::Vector3d> link_travel;
   };
   double linkDistance(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
                       const Eigen::Isometry3d& X_object_tcp,
