@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -199,10 +200,13 @@ double Shape::boundingRadius() const { return impl_->bounding_radius; }
 struct ObjectProximity::Impl {
   TriangleMesh mesh;
   ProximityOptions options;
-  BvhSet models;
+  BvhSet models;  // the collision BVH; the distance BVH is built on the first distance query
+  mutable std::once_flag distance_built;
   internal::TriangleBvh rays;
 
   Impl(const TriangleMesh& m, const ProximityOptions& o) : mesh(m), options(o), rays(m) {}
+  void build(BvType bv);
+  const fcl::CollisionGeometryd* distanceModel() const;
 };
 
 ObjectProximity::ObjectProximity(const TriangleMesh& mesh, const ProximityOptions& options) {
@@ -211,19 +215,26 @@ ObjectProximity::ObjectProximity(const TriangleMesh& mesh, const ProximityOption
     throw std::invalid_argument("distance_bv: OBB does not support distance queries in FCL; "
                                 "use OBBRSS or RSS");
   impl_ = std::make_unique<Impl>(mesh, options);
-  for (BvType bv : {options.collision_bv, options.distance_bv}) {
-    switch (bv) {
-      case BvType::OBBRSS:
-        if (!impl_->models.obbrss) impl_->models.obbrss = buildModel<fcl::OBBRSSd>(mesh);
-        break;
-      case BvType::RSS:
-        if (!impl_->models.rss) impl_->models.rss = buildModel<fcl::RSSd>(mesh);
-        break;
-      case BvType::OBB:
-        if (!impl_->models.obb) impl_->models.obb = buildModel<fcl::OBBd>(mesh);
-        break;
-    }
+  impl_->build(options.collision_bv);
+}
+
+void ObjectProximity::Impl::build(BvType bv) {
+  switch (bv) {
+    case BvType::OBBRSS:
+      if (!models.obbrss) models.obbrss = buildModel<fcl::OBBRSSd>(mesh);
+      break;
+    case BvType::RSS:
+      if (!models.rss) models.rss = buildModel<fcl::RSSd>(mesh);
+      break;
+    case BvType::OBB:
+      if (!models.obb) models.obb = buildModel<fcl::OBBd>(mesh);
+      break;
   }
+}
+
+const fcl::CollisionGeometryd* ObjectProximity::Impl::distanceModel() const {
+  std::call_once(distance_built, [this] { const_cast<Impl*>(this)->build(options.distance_bv); });
+  return models.get(options.distance_bv);
 }
 
 ObjectProximity::~ObjectProximity() = default;
@@ -302,7 +313,7 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
   request.gjk_solver_type = fcl::GST_INDEP;
   request.abs_err = impl_->options.distance_tolerance;
   fcl::DistanceResultd result;
-  fcl::distance(impl_->models.get(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
+  fcl::distance(impl_->distanceModel(), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
                 X_object_shape, request, result);
   out.distance = std::max(0.0, result.min_distance);
   out.p_object_on_object = result.nearest_points[0];

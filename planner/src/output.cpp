@@ -102,6 +102,7 @@ std::string graspsToJson(const Hand& hand, const PlanOptions& options, const Pla
   run["contact_tolerance"] = options.evaluator.contact_tolerance;
   run["support_plane"] = info.support_plane ? ordered_json(*info.support_plane) : ordered_json(nullptr);
   run["time_s"] = result.time_s;
+  run["setup_time_s"] = result.setup_time_s;
   run["search_time_s"] = result.search_time_s;
   run["candidates_evaluated"] = result.candidates_evaluated;
   run["force_closure_candidates"] = result.force_closure_count;

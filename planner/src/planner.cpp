@@ -261,7 +261,14 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
   si->setStateValidityCheckingResolution(std::min(0.5, 0.002 / std::max(1e-6, space->getMaximumExtent())));
   si->setup();
 
+  result.setup_time_s = elapsed();
   std::vector<Found> found;
+  std::vector<size_t> ranked;  // indices into found, best first
+  auto better = [&found](size_t a, size_t b) {
+    const Found& x = found[a];
+    const Found& y = found[b];
+    return x.cand.score != y.cand.score ? x.cand.score > y.cand.score : x.index < y.index;
+  };
   std::vector<Eigen::Isometry3d> elites;
   long next_batch = 0;
   bool time_up = false;
@@ -285,7 +292,7 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
         const long n = std::min(B, options.max_candidates - b * B);
         SurfaceGraspSampler sampler(space.get(), ctx,
                                     static_cast<std::uint32_t>(splitmix64(options.seed * 0x100000001B3ull + b) >> 32));
-        BatchResult& br = batches[i];
+        BatchResult br;  // filled locally: neighbouring batches are written by other threads
         for (long k = 0; k < n; ++k) {
           auto t_phase = std::chrono::steady_clock::now();
           const bool refine = !elite_snapshot.empty() && sampler.rng().uniform01() < options.refine_fraction;
@@ -312,6 +319,7 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
           ++br.counts[toString(c.status)];
           if (c.forceClosure()) br.fc.push_back({std::move(c), b * B + k, elapsed()});
         }
+        batches[i] = std::move(br);
         done[i] = 1;
       }
       space->freeState(state);
@@ -322,6 +330,7 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
     worker();
     for (auto& t : pool_threads) t.join();
     // Merge the completed prefix of batches, in batch order.
+    const size_t found_before = found.size();
     long k = 0;
     while (k < count && done[k]) ++k;
     for (long i = 0; i < k; ++i) {
@@ -339,19 +348,20 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
     }
     next_batch = first + k;
     if (k < count) time_up = true;
-    // Elites: the best distinct force-closure grasps so far (deterministic order).
-    std::vector<const Found*> order;
-    for (const Found& f : found) order.push_back(&f);
-    std::sort(order.begin(), order.end(), [](const Found* a, const Found* b) {
-      return a->cand.score != b->cand.score ? a->cand.score > b->cand.score : a->index < b->index;
-    });
+    // Ranking of everything found (best first, ties by candidate index: deterministic), kept
+    // sorted by merging in each round's new grasps.
+    const size_t ranked_before = ranked.size();
+    for (size_t i = found_before; i < found.size(); ++i) ranked.push_back(i);
+    std::sort(ranked.begin() + static_cast<long>(ranked_before), ranked.end(), better);
+    std::inplace_merge(ranked.begin(), ranked.begin() + static_cast<long>(ranked_before), ranked.end(), better);
+    // Elites: the best distinct force-closure grasps so far.
     elites.clear();
-    for (const Found* f : order) {
+    for (size_t i : ranked) {
       if (static_cast<int>(elites.size()) >= options.elite_count) break;
       bool distinct = true;
       for (const auto& e : elites)
-        distinct = distinct && poseDistance(e, f->cand.X_object_tcp, options.rotation_weight) >= options.min_pose_distance;
-      if (distinct) elites.push_back(f->cand.X_object_tcp);
+        distinct = distinct && poseDistance(e, found[i].cand.X_object_tcp, options.rotation_weight) >= options.min_pose_distance;
+      if (distinct) elites.push_back(found[i].cand.X_object_tcp);
     }
     if (options.progress) {
       double frac = static_cast<double>(next_batch) / static_cast<double>(total_batches);
@@ -359,18 +369,16 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
       options.progress(std::min(1.0, frac));
     }
   }
-  result.search_time_s = elapsed();
+  result.search_time_s = elapsed() - result.setup_time_s;
   result.stop_reason = next_batch >= total_batches ? "max_candidates" : "time_limit";
   result.force_closure_count = static_cast<long>(found.size());
 
   // Final selection: best first, distinct, approach pre-grasp -> grasp collision-free.
-  std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) {
-    return a.cand.score != b.cand.score ? a.cand.score > b.cand.score : a.index < b.index;
-  });
   ob::State* pre = space->allocState();
   ob::State* at = space->allocState();
   const Eigen::Vector3d approach = hand.config().approach_axis;
-  for (Found& f : found) {
+  for (size_t i : ranked) {
+    Found& f = found[i];
     if (static_cast<int>(result.grasps.size()) >= options.num_grasps) break;
     bool distinct = true;
     for (const auto& g : result.grasps)

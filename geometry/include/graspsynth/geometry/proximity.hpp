@@ -109,7 +109,8 @@ struct RayHit {
 /// One rigid object for proximity queries. Build once, query many times.
 class ObjectProximity {
  public:
-  /// Builds the BVHs. Throws std::invalid_argument for a mesh without triangles or with
+  /// Builds the collision BVH and the ray tree (the distance BVH, when of another type, on the
+  /// first distance() call: parallel jaws sweeping boxes never need it). Throws std::invalid_argument for a mesh without triangles or with
   /// non-finite vertices.
   explicit ObjectProximity(const TriangleMesh& mesh, const ProximityOptions& options = {});
   ~ObjectProximity();

@@ -30,8 +30,8 @@ struct PlanOptions {
   long max_candidates = 20000;
   int threads = 1;
   std::uint64_t seed = 1;
-  int batch_size = 64;              ///< candidates per batch (the unit of determinism)
-  int round_batches = 8;            ///< batches between elite updates
+  int batch_size = 32;              ///< candidates per batch (the unit of determinism)
+  int round_batches = 16;           ///< batches between elite updates (512 candidates)
   double refine_fraction = 0.5;     ///< share of a batch sampled near elites once some exist
   int elite_count = 8;
   double refine_distance = 0.01;    ///< m: size of the neighbourhood sampled around an elite
@@ -59,7 +59,8 @@ struct PlanResult {
   long candidates_evaluated = 0;
   long force_closure_count = 0;
   double time_s = 0.0;                  ///< whole call
-  double search_time_s = 0.0;           ///< candidate generation and evaluation only
+  double setup_time_s = 0.0;            ///< mass properties, BVHs, surface pool, OMPL space
+  double search_time_s = 0.0;           ///< candidate generation and evaluation only (wall)
   double first_force_closure_s = -1.0;  ///< wall time to the first force-closure candidate
   std::string stop_reason;              ///< "max_candidates" or "time_limit"
   std::map<std::string, long> status_counts;  ///< candidates per CandidateStatus name
