@@ -7,7 +7,8 @@
 // three-finger: Barrett/Robotiq-like. Palm cylinder r = 0.045 (face at z = 0 = TCP); three
 //   fingers at 120 degrees on a 0.035 m circle, each a proximal cylinder (r 0.009, 0.06 long) on
 //   an actuated revolute joint and a distal cylinder (r 0.008, 0.045 long) plus a tip sphere on a
-//   revolute joint mimicking the proximal one (0.7 q + 0.2). Positive angles curl inward.
+//   revolute joint mimicking the proximal one (0.7 q + 0.2). Positive angles curl inward; open at
+//   -0.5 rad (fingertips on a circle ~19 cm across), closed at 1.6 rad.
 #include "builtin_hands.hpp"
 
 #include <cmath>
@@ -107,9 +108,9 @@ const char* kThreeFingerConfig = R"({
   "approach_axis": [0, 0, 1],
   "closing_axis": [0, 1, 0],
   "actuated_joints": [
-    {"name": "f1_joint1", "open": -0.2, "closed": 1.6},
-    {"name": "f2_joint1", "open": -0.2, "closed": 1.6},
-    {"name": "f3_joint1", "open": -0.2, "closed": 1.6}],
+    {"name": "f1_joint1", "open": -0.5, "closed": 1.6},
+    {"name": "f2_joint1", "open": -0.5, "closed": 1.6},
+    {"name": "f3_joint1", "open": -0.5, "closed": 1.6}],
   "contact_links": ["f1_proximal", "f1_distal", "f2_proximal", "f2_distal",
                     "f3_proximal", "f3_distal"],
   "mu": 0.5,

@@ -39,6 +39,7 @@ void validate(const PlanOptions& o) {
   if (!(o.refine_fraction >= 0 && o.refine_fraction <= 1)) fail("refine_fraction: must be in [0, 1]");
   if (!(o.min_pose_distance >= 0)) fail("--min-distance: must be >= 0");
   if (o.surface_samples < 1) fail("surface_samples: must be >= 1");
+  if (o.sample_attempts < 1) fail("sample_attempts: must be >= 1");
   if (o.evaluator.cone_edges < 3) fail("--cone-edges: must be >= 3, got " + std::to_string(o.evaluator.cone_edges));
 }
 
@@ -294,25 +295,30 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
                                     static_cast<std::uint32_t>(splitmix64(options.seed * 0x100000001B3ull + b) >> 32));
         BatchResult br;  // filled locally: neighbouring batches are written by other threads
         for (long k = 0; k < n; ++k) {
-          auto t_phase = std::chrono::steady_clock::now();
+          // A candidate is the first of up to sample_attempts drawn states whose open hand is
+          // collision-free (OMPL's valid-state-sampler pattern), else an open-hand collision.
           const bool refine = !elite_snapshot.empty() && sampler.rng().uniform01() < options.refine_fraction;
-          if (refine) {
-            const int e = sampler.rng().uniformInt(0, static_cast<int>(elite_snapshot.size()) - 1);
-            setState(elite_state, elite_snapshot[e], hand.openJoints());
-            sampler.sampleUniformNear(state, elite_state, options.refine_distance);
-          } else {
-            sampler.sampleUniform(state);
+          bool valid = false;
+          for (int attempt = 0; attempt < options.sample_attempts && !valid; ++attempt) {
+            auto t_phase = std::chrono::steady_clock::now();
+            if (refine) {
+              const int e = sampler.rng().uniformInt(0, static_cast<int>(elite_snapshot.size()) - 1);
+              setState(elite_state, elite_snapshot[e], hand.openJoints());
+              sampler.sampleUniformNear(state, elite_state, options.refine_distance);
+            } else {
+              sampler.sampleUniform(state);
+            }
+            br.times.sampling_s += secondsSince(t_phase);
+            t_phase = std::chrono::steady_clock::now();
+            valid = si->isValid(state);
+            br.times.collision_s += secondsSince(t_phase);
           }
           ++br.evaluated;
-          br.times.sampling_s += secondsSince(t_phase);
-          t_phase = std::chrono::steady_clock::now();
-          const bool valid = si->isValid(state);
-          br.times.collision_s += secondsSince(t_phase);
           if (!valid) {
             ++br.counts[toString(CandidateStatus::OpenHandCollides)];
             continue;
           }
-          t_phase = std::chrono::steady_clock::now();
+          const auto t_phase = std::chrono::steady_clock::now();
           GraspCandidate c = evaluator.evaluate(statePose(state), false);
           br.times.closing_s += secondsSince(t_phase) - c.quality_s;
           br.times.quality_s += c.quality_s;

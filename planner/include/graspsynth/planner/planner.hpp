@@ -38,6 +38,9 @@ struct PlanOptions {
   double min_pose_distance = 0.01;  ///< m: distinct grasps differ at least this much
   double rotation_weight = 0.05;    ///< m per rad in the pose distance
   int surface_samples = 4000;       ///< size of the seeded surface point pool
+  /// States drawn per candidate: the first with a collision-free open hand is closed and
+  /// scored (the candidate counts as an open-hand collision when all collide).
+  int sample_attempts = 4;
   /// Candidate sampler. Default: approach along the inward normal of a pool point, antipodal
   /// pairs when the hand config says `antipodal` (what `plan` does). Normal: normal approach
   /// only. Uniform: a pool point approached from a direction uniform over the inward
