@@ -1,7 +1,8 @@
 // Geometry benchmarks on the shared YCB meshes (textured_simple_reoriented.obj, ~15.7k
 // triangles; falls back to meshes/bottle.obj when ../shared is absent): load time, BVH build,
-// FCL collide/distance/penetration per query for each bounding-volume type, and ray casts with
-// the library's AABB tree against a brute-force loop over all triangles (the reference).
+// FCL collide/distance/penetration per query for each bounding-volume type, ray casts with
+// the library's AABB tree against a brute-force loop over all triangles (the reference), and
+// finger sweeps (exact box sweep against conservative advancement on FCL distance).
 #include "graspsynth/geometry/mass_properties.hpp"
 #include "graspsynth/geometry/mesh.hpp"
 #include "graspsynth/geometry/proximity.hpp"
@@ -185,6 +186,41 @@ void BM_RaycastBruteForce(benchmark::State& state) {
   setLabel(state, object);
 }
 BENCHMARK(BM_RaycastBruteForce)->DenseRange(0, 0)->Unit(benchmark::kMicrosecond);
+
+// Finger sweeps: a parallel-jaw finger box (2 x 1.2 x 5 cm) at the finger-closing rays' start,
+// turned at random, swept along the ray up to 10 cm. Arg 1: 0 = the exact box sweep (separating
+// axes on the AABB tree), 1 = the same box as a convex hull, which sweep() moves by conservative
+// advancement on FCL distance (the closing method before the sweep; the reference).
+void BM_SweepFinger(benchmark::State& state) {
+  const int object = static_cast<int>(state.range(0));
+  const Fixture& f = fixture(object);
+  const g::ObjectProximity proximity(f.mesh);
+  const Eigen::Vector3d size(0.02, 0.012, 0.05);
+  Eigen::Matrix3Xd corners(3, 8);
+  for (int c = 0; c < 8; ++c)
+    corners.col(c) = 0.5 * Eigen::Vector3d((c & 1 ? 1 : -1) * size.x(), (c & 2 ? 1 : -1) * size.y(),
+                                           (c & 4 ? 1 : -1) * size.z());
+  const g::Shape shape = state.range(1) == 0 ? g::Shape::box(size) : g::Shape::convex(corners);
+  std::mt19937_64 rng(46);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::vector<Eigen::Isometry3d> poses;
+  for (const auto& ray : f.rays) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
+    X.translation() = ray.first;
+    poses.push_back(X);
+  }
+  std::size_t i = 0;
+  long hits = 0;
+  for (auto _ : state) {
+    hits += proximity.sweep(shape, poses[i], f.rays[i].second, 0.1) ? 1 : 0;
+    i = (i + 1) % f.rays.size();
+  }
+  state.counters["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
+  setLabel(state, object);
+  state.SetLabel(state.range(1) == 0 ? "box, exact" : "convex, conservative advancement");
+}
+BENCHMARK(BM_SweepFinger)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 void BM_SampleSurface(benchmark::State& state) {
   const Fixture& f = fixture(0);
