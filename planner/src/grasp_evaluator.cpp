@@ -355,6 +355,9 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
     double gap;
   };
   std::vector<Swept> swept;
+  // Per link, its distance to the object after closing when known (conservative advancement
+  // measured it at the final joint values), else -inf.
+  std::vector<double> link_gap(hand_.links().size(), -std::numeric_limits<double>::infinity());
   for (const Mover& m : movers_) {
     auto setT = [&](double t) {
       for (size_t i = 0; i < m.joints.size(); ++i)
@@ -389,22 +392,27 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
       continue;
     }
     double t = 0.0, t_safe = 0.0;
+    std::vector<double> link_d(m.links.size(), std::numeric_limits<double>::infinity());
     for (int it = 0; it < options_.max_closing_steps; ++it) {
       setT(t);
       X = hand_.linkPosesFromJoints(v);
       double d = std::numeric_limits<double>::infinity(), step = std::numeric_limits<double>::infinity();
       for (size_t i = 0; i < m.links.size(); ++i) {
         if (hand_.links()[m.links[i]].shapes.empty()) continue;
-        const double dl = linkDistance(m.links[i], X, X_object_tcp, nullptr, nullptr);
-        d = std::min(d, dl);
-        step = std::min(step, (dl - 0.5 * options_.stop_distance) / m.link_speed[i]);
+        link_d[i] = linkDistance(m.links[i], X, X_object_tcp, nullptr, nullptr);
+        d = std::min(d, link_d[i]);
+        step = std::min(step, (link_d[i] - 0.5 * options_.stop_distance) / m.link_speed[i]);
       }
       if (d < 0) {  // overshoot (should not happen: the advancement is conservative)
         t = t_safe;
         break;
       }
       t_safe = t;
-      if (d <= options_.stop_distance || t >= 1.0) break;
+      if (d <= options_.stop_distance || t >= 1.0) {
+        // Distances at the final t: links farther than the contact tolerance touch nothing.
+        for (size_t i = 0; i < m.links.size(); ++i) link_gap[m.links[i]] = link_d[i];
+        break;
+      }
       t = std::min(1.0, t + step);
     }
     setT(t);
@@ -430,7 +438,7 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
   // fingers: along their sweep, where the closing pressed them).
   for (size_t l = 0; l < hand_.links().size(); ++l) {
     const HandLink& link = hand_.links()[l];
-    if (!link.contact) continue;
+    if (!link.contact || link_gap[l] > options_.contact_tolerance) continue;
     std::vector<GraspContact> mine;
     for (size_t k = 0; k < link.shapes.size(); ++k) {
       const LinkShape& s = link.shapes[k];
