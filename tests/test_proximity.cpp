@@ -307,6 +307,65 @@ TEST(Proximity, SweepMatchesCollisionChecks) {
   EXPECT_GT(misses, 20);
 }
 
+// Closed form on the unit cube: a capsule tilted over the +x face, a sphere off a corner.
+TEST(Proximity, DistanceLowerBoundClosedForm) {
+  const g::ObjectProximity cube(g::makeBox({1, 1, 1}));
+  const double a = 0.3;  // tilt of the capsule axis from z towards x
+  Eigen::Isometry3d X = at({0.5 + 0.2, 0.1, 0.05});
+  X.linear() = Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  // Lower end of the segment (half length 0.1) at x = 0.7 - 0.1 sin a; minus the radius 0.05.
+  EXPECT_NEAR(cube.distanceLowerBound(g::Shape::capsule(0.05, 0.2), X), 0.2 - 0.1 * std::sin(a) - 0.05, 1e-12);
+  EXPECT_NEAR(cube.distanceLowerBound(g::Shape::sphere(0.1), at({0.8, 0.9, 0.5})), std::hypot(0.3, 0.4) - 0.1, 1e-12);
+  EXPECT_EQ(cube.distanceLowerBound(g::Shape::sphere(0.1), at({0.55, 0, 0})), 0.0);
+  EXPECT_EQ(cube.distanceLowerBound(g::Shape::capsule(0.01, 2.0), at({0, 0, 0})), 0.0);  // crosses two faces
+  // Box: its longest axis with the half-diagonal of the others (0.05 x 0.1 x 0.4 box, z up).
+  EXPECT_NEAR(cube.distanceLowerBound(g::Shape::box({0.1, 0.2, 0.8}), at({0.8, 0, 0})),
+              0.3 - std::hypot(0.05, 0.1), 1e-12);
+}
+
+// The cheap distance bound never exceeds FCL's distance, and equals it for spheres and capsules
+// (the shapes whose enclosing capsule is the shape itself).
+TEST(Proximity, DistanceLowerBound) {
+  const g::TriangleMesh mug = g::makeMug();
+  const g::ObjectProximity object(mug);
+  Eigen::Matrix3Xd tetra(3, 4);
+  tetra << -0.01, 0.01, 0, 0, 0, 0, 0.01, 0, 0, 0, 0, 0.01;
+  const std::vector<g::Shape> shapes = {g::Shape::sphere(0.008), g::Shape::capsule(0.006, 0.03),
+                                        g::Shape::cylinder(0.009, 0.06), g::Shape::box({0.02, 0.012, 0.05}),
+                                        g::Shape::convex(tetra)};
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> n(0.0, 1.0);
+  int compared = 0;
+  for (int i = 0; i < 600; ++i) {
+    const g::Shape& shape = shapes[static_cast<std::size_t>(i) % shapes.size()];
+    Eigen::Isometry3d X = randomRotation(rng);
+    X.translation() = Eigen::Vector3d(0, 0, 0.045) + 0.05 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const g::DistanceResult exact = object.distance(shape, X);
+    const double bound = object.distanceLowerBound(shape, X);
+    ASSERT_GE(bound, 0.0);
+    ASSERT_LE(bound, std::max(0.0, exact.distance) + 1e-7) << i;
+    if (!exact.colliding && (shape.type() == g::Shape::Type::Sphere || shape.type() == g::Shape::Type::Capsule)) {
+      // Reference: point distances (FCL, a 1e-7 m sphere) at 201 points of the segment, minus
+      // the radius (FCL's own capsule distance is up to ~3e-5 m long: GJK on a curved shape).
+      const bool capsule = shape.type() == g::Shape::Type::Capsule;
+      const Eigen::Vector3d half = X.linear() * Eigen::Vector3d(0, 0, capsule ? 0.015 : 0.0);
+      double sampled = std::numeric_limits<double>::infinity();
+      for (int k = 0; k <= 200; ++k) {
+        const Eigen::Vector3d p = X.translation() - half + (k / 100.0) * half;
+        sampled = std::min(sampled, object.distance(g::Shape::sphere(1e-7), at(p)).distance + 1e-7);
+      }
+      sampled -= capsule ? 0.006 : 0.008;
+      ASSERT_LE(bound, sampled + 1e-7) << i;
+      ASSERT_GE(bound, sampled - (capsule ? 1e-4 : 1e-7)) << i;  // 0.15 mm sample spacing
+      ++compared;
+    }
+    // A cap prunes: the result is the bound or at least the cap.
+    const double capped = object.distanceLowerBound(shape, X, 0.5 * bound);
+    ASSERT_GE(capped, 0.5 * bound - 1e-12) << i;
+  }
+  EXPECT_GT(compared, 100);
+}
+
 TEST(Proximity, Contains) {
   const g::ObjectProximity mug(g::makeMug());
   EXPECT_TRUE(mug.contains({0.033, 0, 0.05}));   // in the wall

@@ -328,6 +328,34 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
   return out;
 }
 
+double ObjectProximity::distanceLowerBound(const Shape& shape,
+                                          const Eigen::Isometry3d& X_object_shape,
+                                          double cap) const {
+  const Shape::Impl& si = shape.impl();
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();  // half segment, shape frame
+  double radius = si.bounding_radius;
+  switch (si.type) {
+    case Shape::Type::Sphere: radius = si.radius; break;
+    case Shape::Type::Capsule:
+    case Shape::Type::Cylinder:
+      axis = Eigen::Vector3d(0, 0, si.half_length);
+      radius = si.radius;
+      break;
+    case Shape::Type::Box: {
+      int k;
+      si.half_extents.maxCoeff(&k);
+      axis[k] = si.half_extents[k];
+      radius = std::sqrt(si.half_extents.squaredNorm() - axis[k] * axis[k]);
+      break;
+    }
+    case Shape::Type::Convex:
+    case Shape::Type::Mesh: break;
+  }
+  const Eigen::Vector3d c = X_object_shape.translation(), a = X_object_shape.linear() * axis;
+  const double d = impl_->rays.segmentDistance(c - a, c + a, cap + radius);
+  return std::max(0.0, d - radius);
+}
+
 std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
                                                const Eigen::Isometry3d& X_object_shape,
                                                const Eigen::Vector3d& direction_object,

@@ -129,4 +129,135 @@ std::optional<TriangleBvh::Hit> TriangleBvh::first(const Eigen::Vector3d& origin
   return Hit{hit->first, hit->second, direction.dot(normals_.col(hit->second))};
 }
 
+namespace {
+
+// Closest point of triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                  const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + (d1 / (d1 - d3)) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Squared distance between segments p1-q1 and p2-q2 (Ericson 5.1.9).
+double segmentSegmentDistance2(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+                               const Eigen::Vector3d& p2, const Eigen::Vector3d& q2) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  constexpr double kEps = 1e-300;
+  if (a <= kEps && e <= kEps) return r.squaredNorm();
+  if (a <= kEps) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kEps) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p1 + s * d1 - (p2 + t * d2)).squaredNorm();
+}
+
+// Squared distance between segment p0-p1 and triangle (v0, v0 + e1, v0 + e2): 0 when the
+// segment crosses the triangle, else the smallest of the endpoint-triangle and
+// segment-edge distances (where the closest pair of a disjoint segment and triangle lies).
+double segmentTriangleDistance2(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                                const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                                const Eigen::Vector3d& e2) {
+  const Eigen::Vector3d d = p1 - p0;
+  {
+    const Eigen::Vector3d pv = d.cross(e2);
+    const double det = e1.dot(pv);
+    if (det != 0.0) {
+      const double inv = 1.0 / det;
+      const Eigen::Vector3d s = p0 - v0;
+      const double u = s.dot(pv) * inv;
+      if (u >= 0.0 && u <= 1.0) {
+        const Eigen::Vector3d q = s.cross(e1);
+        const double v = d.dot(q) * inv, t = e2.dot(q) * inv;
+        if (v >= 0.0 && u + v <= 1.0 && t >= 0.0 && t <= 1.0) return 0.0;
+      }
+    }
+  }
+  const Eigen::Vector3d a = v0, b = v0 + e1, c = v0 + e2;
+  double best = (closestOnTriangle(p0, a, b, c) - p0).squaredNorm();
+  best = std::min(best, (closestOnTriangle(p1, a, b, c) - p1).squaredNorm());
+  best = std::min(best, segmentSegmentDistance2(p0, p1, a, b));
+  best = std::min(best, segmentSegmentDistance2(p0, p1, b, c));
+  best = std::min(best, segmentSegmentDistance2(p0, p1, c, a));
+  return best;
+}
+
+}  // namespace
+
+double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                                    double cap) const {
+  if (nodes_.empty()) return cap;
+  const Eigen::Vector3d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
+  // Lower bound for a node: the distance between its box and the segment's box.
+  auto boxBound2 = [&](const Node& n) {
+    const Eigen::Vector3d gap = (n.lo - hi).cwiseMax(lo - n.hi).cwiseMax(0.0);
+    return gap.squaredNorm();
+  };
+  double best2 = cap * cap;
+  struct Entry {
+    int node;
+    double d2;
+  };
+  Entry stack[128];
+  int top = 0;
+  stack[top++] = Entry{0, boxBound2(nodes_[0])};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.d2 >= best2) continue;
+    const Node& node = nodes_[static_cast<std::size_t>(e.node)];
+    if (node.count > 0) {
+      for (int s = node.left_or_start; s < node.left_or_start + node.count; ++s) {
+        const Tri& tri = tris_[static_cast<std::size_t>(s)];
+        best2 = std::min(best2, segmentTriangleDistance2(p0, p1, tri.v0, tri.e1, tri.e2));
+      }
+      if (best2 == 0.0) return 0.0;
+      continue;
+    }
+    const int l = e.node + 1, r = node.left_or_start;
+    const double dl = boxBound2(nodes_[static_cast<std::size_t>(l)]);
+    const double dr = boxBound2(nodes_[static_cast<std::size_t>(r)]);
+    // Nearer child on top of the stack.
+    if (dl < dr) {
+      if (dr < best2) stack[top++] = Entry{r, dr};
+      if (dl < best2) stack[top++] = Entry{l, dl};
+    } else {
+      if (dl < best2) stack[top++] = Entry{l, dl};
+      if (dr < best2) stack[top++] = Entry{r, dr};
+    }
+  }
+  return std::sqrt(best2);
+}
+
 }  // namespace graspsynth::geometry::internal

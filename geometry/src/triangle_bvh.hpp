@@ -38,6 +38,10 @@ class TriangleBvh {
                                                    const Eigen::Vector3d& grow, double t_max,
                                                    Leaf&& leaf) const;
 
+  /// Distance from the segment p0-p1 to the nearest triangle (0 when one intersects it), or
+  /// `cap` when every triangle is at least that far (the search prunes beyond it).
+  double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double cap) const;
+
   /// Calls visit(hit) for every triangle the ray crosses with 0 <= t <= t_max, in no order.
   template <class Visit>
   void all(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,

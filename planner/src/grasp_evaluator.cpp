@@ -267,6 +267,19 @@ double GraspEvaluator::linkDistance(int link, const std::vector<Eigen::Isometry3
   return best;
 }
 
+// Far from the object the cheap enclosing-capsule bound of ObjectProximity drives the
+// advancement (any lower bound keeps it conservative); within kExactBelow the exact FCL
+// distance takes over, so the stop test (<= stop_distance) is on the true distance.
+double GraspEvaluator::linkDistanceBound(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
+                                         const Eigen::Isometry3d& X_object_tcp) const {
+  constexpr double kExactBelow = 0.6e-3;
+  double bound = std::numeric_limits<double>::infinity();
+  for (const LinkShape& s : hand_.links()[link].shapes)
+    bound = std::min(bound, object_.distanceLowerBound(s.shape, X_object_tcp * X_tcp_link[link] * s.X_link_shape, bound));
+  if (bound > kExactBelow) return bound;
+  return linkDistance(link, X_tcp_link, X_object_tcp, nullptr, nullptr);
+}
+
 bool GraspEvaluator::planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_link,
                                    const Eigen::Isometry3d& X_object_tcp) const {
   if (!options_.support_plane) return false;
@@ -399,7 +412,7 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
       double d = std::numeric_limits<double>::infinity(), step = std::numeric_limits<double>::infinity();
       for (size_t i = 0; i < m.links.size(); ++i) {
         if (hand_.links()[m.links[i]].shapes.empty()) continue;
-        link_d[i] = linkDistance(m.links[i], X, X_object_tcp, nullptr, nullptr);
+        link_d[i] = linkDistanceBound(m.links[i], X, X_object_tcp);
         d = std::min(d, link_d[i]);
         step = std::min(step, (link_d[i] - 0.5 * options_.stop_distance) / m.link_speed[i]);
       }

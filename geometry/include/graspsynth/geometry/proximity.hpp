@@ -126,6 +126,14 @@ class ObjectProximity {
   /// Distance between the surface and the shape, with nearest points (object frame).
   DistanceResult distance(const Shape& shape, const Eigen::Isometry3d& X_object_shape) const;
 
+  /// A cheap lower bound of distance(): the distance from the surface to a capsule enclosing
+  /// the shape (the shape itself for spheres and capsules; a cylinder's axis with its radius; a
+  /// box's longest axis with the half-diagonal of the other two; a bounding sphere otherwise),
+  /// 0 when that capsule touches the surface, on the library's AABB tree. Results >= cap only
+  /// mean "at least cap" (the search prunes there).
+  double distanceLowerBound(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
+                            double cap = std::numeric_limits<double>::infinity()) const;
+
   /// Collision with contacts and the largest penetration depth (max_contacts caps the work and
   /// the number of contact triangles the depth is taken over).
   PenetrationResult penetration(const Shape& shape, const Eigen::Isometry3d& X_object_shape,

@@ -122,6 +122,8 @@ class GraspEvaluator {
   double linkDistance(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
                       const Eigen::Isometry3d& X_object_tcp,
                       geometry::DistanceResult* nearest, int* shape) const;
+  double linkDistanceBound(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
+                           const Eigen::Isometry3d& X_object_tcp) const;
   bool planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_link,
                      const Eigen::Isometry3d& X_object_tcp) const;
 
