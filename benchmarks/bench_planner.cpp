@@ -1,0 +1,351 @@
+// Planner throughput and latency on the shared YCB meshes (../shared/meshes/ycb-like beside the
+// source dir; the binary prints a message and exits 0 when that folder is absent).
+//
+// 1. rate/<hand>/<object>/threads:<T>/rep:<R>: planGrasps on the ~15.7k-triangle scans
+//    (textured_simple_reoriented.obj of 006_mustard_bottle, 005_tomato_soup_can,
+//    035_power_drill) with time_limit 0, a fixed candidate budget (parallel-jaw 20000,
+//    three-finger 256), num_grasps 10, seed 1. Rate = candidates_evaluated / search_time_s
+//    (setup: mass properties, BVHs, surface pool and OMPL space, is left out and reported apart).
+//    The three-finger hand closes three revolute fingers by conservative advancement, about
+//    100 candidates/s on these scans, so 4000 candidates would take ~40 s per run: its default
+//    budget is 8 batches, all in the first round (rounds after the first refine near the best
+//    grasps, whose candidates close more often and run slower); `--candidates 20000,4000`
+//    measures that.
+//    Threads 1 and 2 run interleaved (1,2,1,2,... --reps times each: registration order, so a
+//    load spike on this shared machine hits both alike); Google Benchmark reports wall time
+//    (UseRealTime) and process CPU time (all threads) of each call. For one seed the output does
+//    not depend on the thread count, and the table checks it ("same").
+// 2. first_fc/<hand>/<set>/<object>: wall time from the call to the first force-closure
+//    candidate (PlanResult::first_force_closure_s, setup included), one thread, seed 1, for both
+//    hands over the 17 objects with the mesh `graspsynth bench --meshes <ycb-like>` picks
+//    (bench::collectMeshes(dir, "m,025_mug=cm"): collision_vhacd.obj, ...; set "collector") and
+//    over the textured_simple_reoriented.obj scans where an object has one (set "scan"). The
+//    budget grows 64 -> 512 -> 5000 candidates (5000: the `plan` default) until a force-closure
+//    candidate appears: the search is deterministic per candidate index, so the first one found
+//    and its time do not depend on the budget. Objects without one within 5000 are counted and
+//    left out of the median.
+//
+// After the run: per object and hand the median cand/s at 1 and 2 threads and their ratio, and
+// per hand and mesh set the median time to the first force-closure grasp over objects.
+//
+//   build/bin/bench_planner                         everything (~2 min on 2 idle cores)
+//   build/bin/bench_planner --quick                 smoke run: 2 reps, budgets 5000/64, cap 512
+//   build/bin/bench_planner --reps 9 --candidates 20000,4000
+//   build/bin/bench_planner --benchmark_filter=rate/parallel-jaw   (any Google Benchmark flag)
+#include "graspsynth/geometry/mesh.hpp"
+#include "graspsynth/planner/bench.hpp"
+#include "graspsynth/planner/hand.hpp"
+#include "graspsynth/planner/planner.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+namespace g = graspsynth::geometry;
+namespace gp = graspsynth::planner;
+
+namespace {
+
+struct Settings {
+  int reps = 5;
+  long jaw_candidates = 20000;    // parallel-jaw rate budget
+  long other_candidates = 256;    // three-finger rate budget (~100 cand/s: 4000 take ~40 s)
+  std::vector<long> first_budgets = {64, 512, 5000};
+};
+Settings settings;
+
+const std::vector<std::string> kHands = {"parallel-jaw", "three-finger"};
+const std::vector<std::string> kRateObjects = {"006_mustard_bottle", "005_tomato_soup_can",
+                                               "035_power_drill"};
+constexpr const char* kScan = "textured_simple_reoriented.obj";
+constexpr std::uint64_t kSeed = 1;
+
+std::string ycbRoot() { return std::string(GRASPSYNTH_SOURCE_DIR) + "/../shared/meshes/ycb-like"; }
+
+const gp::Hand& hand(const std::string& name) {
+  static std::map<std::string, gp::Hand> cache;
+  auto it = cache.find(name);
+  if (it == cache.end()) it = cache.emplace(name, gp::loadHand(name)).first;
+  return it->second;
+}
+
+const g::TriangleMesh& mesh(const std::string& path, g::Units units) {
+  static std::map<std::string, g::TriangleMesh> cache;
+  auto it = cache.find(path);
+  if (it == cache.end()) {
+    g::LoadOptions lo;
+    lo.units = units;
+    it = cache.emplace(path, g::loadMesh(path, lo)).first;
+  }
+  return it->second;
+}
+
+double cpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// 1-minute load average (getloadavg), -1 when unavailable: context for the 2-thread numbers.
+double loadAverage() {
+  double l[1] = {-1.0};
+  return getloadavg(l, 1) == 1 ? l[0] : -1.0;
+}
+double load_at_start = -1.0;
+
+double median(std::vector<double> v) { return gp::bench::quantile(std::move(v), 0.5); }
+
+// ---- 1. candidates per second, 1 vs 2 threads ------------------------------------------------
+
+struct RateSample {
+  double rate = 0, setup_s = 0, cpu_s = 0, wall_s = 0;
+  long candidates = 0, force_closure = 0;
+  double best_score = 0;
+};
+// (object, hand) -> threads -> samples, in order of first appearance.
+std::vector<std::pair<std::string, std::string>> rate_order;
+std::map<std::pair<std::string, std::string>, std::map<int, std::vector<RateSample>>> rate_samples;
+
+void registerRate(const std::string& object, const std::string& hand_name, int threads, int rep) {
+  const std::string path = ycbRoot() + "/" + object + "/" + kScan;
+  const std::string name =
+      "rate/" + hand_name + "/" + object + "/threads:" + std::to_string(threads) + "/rep:" + std::to_string(rep);
+  benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
+    const gp::Hand& h = hand(hand_name);
+    const g::TriangleMesh& m = mesh(path, g::Units::M);
+    gp::PlanOptions o;
+    o.time_limit = 0;
+    o.max_candidates = hand_name == "parallel-jaw" ? settings.jaw_candidates : settings.other_candidates;
+    o.num_grasps = 10;
+    o.threads = threads;
+    o.seed = kSeed;
+    for (auto _ : state) {
+      const auto w0 = std::chrono::steady_clock::now();
+      const double c0 = cpuSeconds();
+      const gp::PlanResult r = gp::planGrasps(h, m, o);
+      RateSample s;
+      s.cpu_s = cpuSeconds() - c0;
+      s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+      s.rate = static_cast<double>(r.candidates_evaluated) / r.search_time_s;
+      s.setup_s = r.setup_time_s;
+      s.candidates = r.candidates_evaluated;
+      s.force_closure = r.force_closure_count;
+      s.best_score = r.grasps.empty() ? 0.0 : r.grasps.front().score;
+      state.counters["cand"] = static_cast<double>(s.candidates);
+      state.counters["cand_per_s"] = s.rate;
+      state.counters["per_core"] = s.rate / threads;
+      state.counters["setup_s"] = s.setup_s;
+      state.counters["search_s"] = r.search_time_s;
+      state.counters["fc"] = static_cast<double>(s.force_closure);
+      const auto key = std::make_pair(object, hand_name);
+      if (!rate_samples.count(key)) rate_order.push_back(key);
+      rate_samples[key][threads].push_back(s);
+    }
+  })
+      ->Iterations(1)
+      ->UseRealTime()
+      ->MeasureProcessCPUTime()
+      ->Unit(benchmark::kMillisecond);
+}
+
+// ---- 2. time to the first force-closure grasp ------------------------------------------------
+
+struct FirstSample {
+  std::string object;
+  double first_s = -1;  // < 0: none within the largest budget
+  long budget = 0;      // budget of the run that found it (or the largest)
+};
+std::vector<std::pair<std::string, std::string>> first_order;  // (hand, set)
+std::map<std::pair<std::string, std::string>, std::vector<FirstSample>> first_samples;
+
+void registerFirst(const gp::bench::BenchMesh& bm, const std::string& set, const std::string& hand_name) {
+  const std::string name = "first_fc/" + hand_name + "/" + set + "/" + bm.name;
+  benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
+    const gp::Hand& h = hand(hand_name);
+    const g::TriangleMesh& m = mesh(bm.path, bm.units);
+    gp::PlanOptions o;
+    o.time_limit = 0;
+    o.num_grasps = 10;
+    o.threads = 1;
+    o.seed = kSeed;
+    for (auto _ : state) {
+      FirstSample s;
+      s.object = bm.name;
+      for (long budget : settings.first_budgets) {
+        o.max_candidates = budget;
+        s.budget = budget;
+        const gp::PlanResult r = gp::planGrasps(h, m, o);
+        if (r.first_force_closure_s >= 0) {
+          s.first_s = r.first_force_closure_s;
+          break;
+        }
+      }
+      state.counters["found"] = s.first_s >= 0 ? 1 : 0;
+      state.counters["first_fc_s"] = std::max(0.0, s.first_s);
+      state.counters["budget"] = static_cast<double>(s.budget);
+      if (s.first_s < 0) state.SetLabel("no force-closure candidate within " + std::to_string(s.budget));
+      const auto key = std::make_pair(hand_name, set);
+      if (!first_samples.count(key)) first_order.push_back(key);
+      first_samples[key].push_back(s);
+    }
+  })
+      ->Iterations(1)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+}
+
+void registerAll() {
+  for (const std::string& hn : kHands)
+    for (const std::string& object : kRateObjects) {
+      if (!fs::exists(ycbRoot() + "/" + object + "/" + kScan)) {
+        std::fprintf(stderr, "bench_planner: %s/%s/%s missing, skipped\n", ycbRoot().c_str(), object.c_str(), kScan);
+        continue;
+      }
+      for (int rep = 0; rep < settings.reps; ++rep)
+        for (int threads : {1, 2}) registerRate(object, hn, threads, rep);
+    }
+  const std::vector<gp::bench::BenchMesh> collected = gp::bench::collectMeshes(ycbRoot(), "m,025_mug=cm");
+  std::vector<gp::bench::BenchMesh> scans;
+  for (const auto& bm : collected) {
+    const std::string p = ycbRoot() + "/" + bm.name + "/" + kScan;
+    if (fs::exists(p)) scans.push_back({bm.name, p, g::Units::M});
+  }
+  for (const std::string& hn : kHands) {
+    for (const auto& bm : collected) registerFirst(bm, "collector", hn);
+    for (const auto& bm : scans) registerFirst(bm, "scan", hn);
+  }
+}
+
+void printSummary() {
+  std::printf("\nbench_planner: %d cores, 1-min load average %.2f at start, %.2f at the end\n",
+              static_cast<int>(std::thread::hardware_concurrency()), load_at_start, loadAverage());
+  if (!rate_order.empty()) {
+    std::printf("Candidates per second (median over reps; search phase, wall; seed %llu; 1 and 2 threads interleaved)\n",
+                static_cast<unsigned long long>(kSeed));
+    std::printf("%-20s %-13s %6s %5s %8s %10s %10s %6s %8s %8s %8s %8s %9s %5s\n", "object (scan)", "hand", "cands",
+                "reps", "setup s", "cand/s 1T", "cand/s 2T", "2T/1T", "wall 1T", "wall 2T", "CPU 1T", "CPU 2T",
+                "CPU/wall2", "same");
+    for (const auto& key : rate_order) {
+      auto& by_threads = rate_samples[key];
+      const auto& s1 = by_threads[1];
+      const auto& s2 = by_threads[2];
+      auto med = [](const std::vector<RateSample>& v, double RateSample::*f) {
+        std::vector<double> x;
+        for (const auto& s : v) x.push_back(s.*f);
+        return median(x);
+      };
+      // Same seed and budget: every run must give the same candidates, force-closure count and
+      // best score whatever the thread count.
+      bool same = true;
+      const RateSample& ref = !s1.empty() ? s1.front() : s2.front();
+      for (const auto* v : {&s1, &s2})
+        for (const auto& s : *v)
+          same = same && s.candidates == ref.candidates && s.force_closure == ref.force_closure &&
+                 s.best_score == ref.best_score;
+      const double r1 = med(s1, &RateSample::rate), r2 = med(s2, &RateSample::rate);
+      const double w2 = med(s2, &RateSample::wall_s), c2 = med(s2, &RateSample::cpu_s);
+      std::printf("%-20s %-13s %6ld %2zu+%-2zu %8.3f %10.0f %10.0f %5.2fx %8.3f %8.3f %8.3f %8.3f %9.2f %5s\n",
+                  key.first.c_str(), key.second.c_str(), ref.candidates, s1.size(), s2.size(),
+                  med(s1.empty() ? s2 : s1, &RateSample::setup_s), r1, r2, r2 / r1, med(s1, &RateSample::wall_s), w2,
+                  med(s1, &RateSample::cpu_s), c2, c2 / w2, same ? "yes" : "NO");
+    }
+    std::printf("(cand/s = candidates_evaluated / search_time_s; wall, CPU = whole planGrasps call [s], CPU of all\n"
+                " threads; CPU/wall2 = cores the 2-thread runs got: well below 2 means other load took a core)\n");
+  }
+  if (!first_order.empty()) {
+    std::printf("\nTime to the first force-closure grasp (wall, setup included, 1 thread, seed %llu; budget up to %ld)\n",
+                static_cast<unsigned long long>(kSeed), settings.first_budgets.back());
+    std::printf("%-13s %-10s %8s %9s %9s %9s %9s  %s\n", "hand", "mesh set", "objects", "with fc", "median s",
+                "q1 s", "q3 s", "without a force-closure grasp");
+    for (const auto& key : first_order) {
+      std::vector<double> t;
+      std::string none;
+      const auto& v = first_samples[key];
+      for (const auto& s : v) {
+        if (s.first_s >= 0)
+          t.push_back(s.first_s);
+        else
+          none += (none.empty() ? "" : " ") + s.object;
+      }
+      const gp::bench::Stat st = gp::bench::statOf(t);
+      std::printf("%-13s %-10s %8zu %9d %9.3f %9.3f %9.3f  %s\n", key.first.c_str(), key.second.c_str(), v.size(), st.n,
+                  st.median, st.q1, st.q3, none.empty() ? "-" : none.c_str());
+    }
+    std::printf("(collector: the mesh `graspsynth bench` picks per object, collision_vhacd.obj; scan: "
+                "textured_simple_reoriented.obj where present)\n");
+  }
+}
+
+long parsePositive(const std::string& flag, const std::string& text) {
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || v <= 0) throw std::invalid_argument(flag + ": expected a positive integer, got '" + text + "'");
+  return v;
+}
+
+// Takes this binary's own flags out of argv (the rest goes to Google Benchmark).
+void parseOwnFlags(int& argc, char** argv) {
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const std::string& flag) -> std::string {
+      if (a.rfind(flag + "=", 0) == 0) return a.substr(flag.size() + 1);
+      if (i + 1 >= argc) throw std::invalid_argument(flag + ": missing value");
+      return argv[++i];
+    };
+    if (a == "--quick") {
+      settings.reps = 2;
+      settings.jaw_candidates = 5000;
+      settings.other_candidates = 64;
+      settings.first_budgets = {64, 512};
+    } else if (a == "--reps" || a.rfind("--reps=", 0) == 0) {
+      settings.reps = static_cast<int>(parsePositive("--reps", value("--reps")));
+    } else if (a == "--candidates" || a.rfind("--candidates=", 0) == 0) {
+      const std::string v = value("--candidates");
+      const auto comma = v.find(',');
+      if (comma == std::string::npos) throw std::invalid_argument("--candidates: expected JAW,OTHER, got '" + v + "'");
+      settings.jaw_candidates = parsePositive("--candidates", v.substr(0, comma));
+      settings.other_candidates = parsePositive("--candidates", v.substr(comma + 1));
+    } else {
+      argv[out++] = argv[i];
+    }
+  }
+  argc = out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    parseOwnFlags(argc, argv);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "bench_planner: %s\n", e.what());
+    return 2;
+  }
+  if (!fs::is_directory(ycbRoot())) {
+    std::fprintf(stderr, "bench_planner: %s not found (the shared YCB meshes go beside the source dir); nothing to measure\n",
+                 ycbRoot().c_str());
+    return 0;
+  }
+  load_at_start = loadAverage();
+  registerAll();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  printSummary();
+  benchmark::Shutdown();
+  return 0;
+}
