@@ -152,6 +152,14 @@ void BM_Distance(benchmark::State& state) {
 }
 BENCHMARK(BM_Distance)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
+// The closed-form lower bound (exact for this capsule) against FCL's distance above.
+void BM_DistanceLowerBound(benchmark::State& state) {
+  runQueries(state, true, [](const g::ObjectProximity& o, const g::Shape& s, const Eigen::Isometry3d& X) {
+    return o.distanceLowerBound(s, X) <= 0.0;
+  });
+}
+BENCHMARK(BM_DistanceLowerBound)->ArgsProduct({{0, 1, 2}, {0}})->Unit(benchmark::kMicrosecond);
+
 void BM_Penetration(benchmark::State& state) {
   runQueries(state, false, [](const g::ObjectProximity& o, const g::Shape& s, const Eigen::Isometry3d& X) {
     return o.penetration(s, X).colliding;
