@@ -1,6 +1,7 @@
 #include "common.hpp"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -54,6 +55,19 @@ void writeOutput(const std::string& path, const std::string& content) {
     return;
   }
   writeFileAtomic(path, content);
+}
+
+geometry::LoadOptions meshLoadOptions(const std::string& units, double scale) {
+  geometry::LoadOptions load;
+  try {
+    load.units = geometry::unitsFromString(units);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--") + e.what());
+  }
+  if (!std::isfinite(scale) || !(scale > 0))
+    throw std::invalid_argument("--scale: expected a finite number > 0, got " + std::to_string(scale));
+  load.scale = scale;
+  return load;
 }
 
 }  // namespace graspsynth::apps

@@ -1,6 +1,8 @@
 // Small I/O helpers shared by the subcommands.
 #pragma once
 
+#include "graspsynth/geometry/mesh.hpp"
+
 #include <string>
 
 namespace graspsynth::apps {
@@ -13,6 +15,10 @@ std::string readInput(const std::string& path);
 /// reader never sees a partial file. Throws std::invalid_argument when the folder is not
 /// writable.
 void writeFileAtomic(const std::string& path, const std::string& content);
+
+/// Mesh load options from the --units and --scale command-line values. Throws
+/// std::invalid_argument naming the option ("--units: expected m, cm or mm, got 'km'").
+geometry::LoadOptions meshLoadOptions(const std::string& units, double scale);
 
 /// Writes to stdout for "-" or an empty path, else writeFileAtomic.
 void writeOutput(const std::string& path, const std::string& content);

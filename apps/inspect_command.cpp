@@ -1,6 +1,7 @@
 // graspsynth inspect MESH [--units m|cm|mm] [--scale S]: loads a mesh and prints one JSON object
 // with its size, topology and unit-density mass properties, all in metres.
 #include "commands.hpp"
+#include "common.hpp"
 
 #include "graspsynth/geometry/mass_properties.hpp"
 #include "graspsynth/geometry/mesh.hpp"
@@ -33,9 +34,7 @@ OrderedJson toJson(const Eigen::Matrix3d& m) {
 }
 
 int runInspect(const InspectCommandOptions& cli) {
-  g::LoadOptions load;
-  load.units = g::unitsFromString(cli.units);
-  load.scale = cli.scale;
+  const g::LoadOptions load = meshLoadOptions(cli.units, cli.scale);
   std::vector<std::string> warnings;
   const g::TriangleMesh mesh = g::loadMesh(cli.file, load, &warnings);
   const g::MeshTopology topo = g::analyzeTopology(mesh);

@@ -74,11 +74,7 @@ int runPlan(const PlanCli& cli) {
   }
   planner::validate(options);
 
-  geometry::LoadOptions load;
-  load.units = geometry::unitsFromString(cli.units);
-  if (!std::isfinite(cli.scale) || cli.scale <= 0)
-    throw std::invalid_argument("--scale: must be finite and > 0, got " + std::to_string(cli.scale));
-  load.scale = cli.scale;
+  const geometry::LoadOptions load = meshLoadOptions(cli.units, cli.scale);
   info.units = geometry::toString(load.units);
   info.scale = cli.scale;
   const planner::Hand hand = planner::loadHand(cli.hand);

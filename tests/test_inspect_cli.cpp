@@ -112,12 +112,16 @@ TEST(InspectCli, BadInputExitsTwoWithOneLine) {
     ASSERT_FALSE(r.err.empty());
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;  // exactly one line
   }
-  for (const std::string& args : {quote(kMeshes + "box.obj") + " --units inch",
-                                  quote(kMeshes + "box.obj") + " --scale -1",
-                                  std::string("")}) {
+  // Bad option values: one line naming the option.
+  for (const auto& [args, expected] : std::vector<std::pair<std::string, std::string>>{
+           {quote(kMeshes + "box.obj") + " --units inch", "graspsynth: error: --units: expected m, cm or mm, got 'inch'"},
+           {quote(kMeshes + "box.obj") + " --scale -1", "graspsynth: error: --scale: expected a finite number > 0"},
+           {quote(kMeshes + "box.obj") + " --scale nan", "graspsynth: error: --scale: expected a finite number > 0"},
+           {std::string(""), "graspsynth: error: "}}) {
     SCOPED_TRACE(args);
     const RunResult r = runInspect(args);
     EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err.rfind(expected, 0), 0u) << r.err;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
   }
 }

@@ -492,6 +492,11 @@ TEST(PlanCli, BadInputsExitTwoWithOneLine) {
     EXPECT_EQ(lineCount(r.err), 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
   }
+  const auto units = runCli("plan " + box + " --units furlongs");
+  EXPECT_EQ(units.err, "graspsynth: error: --units: expected m, cm or mm, got 'furlongs'\n");
+  const auto scale = runCli("plan " + box + " --scale 0");
+  EXPECT_EQ(scale.code, 2);
+  EXPECT_EQ(scale.err.rfind("graspsynth: error: --scale: expected a finite number > 0", 0), 0u) << scale.err;
 }
 
 TEST(PlanCli, TooLargeObjectExitsThree) {
