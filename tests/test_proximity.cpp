@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -266,6 +267,7 @@ TEST(Proximity, SweepMatchesCollisionChecks) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> n01(0.0, 1.0);
   int hits = 0, misses = 0;
+  std::vector<double> reference_gaps;  // exact - conservative-advancement travel
   for (int i = 0; i < samples.points.cols(); ++i) {
     const Eigen::Vector3d size(0.005 + 0.03 * u01(rng), 0.005 + 0.03 * u01(rng), 0.005 + 0.05 * u01(rng));
     const g::Shape box = g::Shape::box(size);
@@ -302,9 +304,29 @@ TEST(Proximity, SweepMatchesCollisionChecks) {
                                             -hit->n_object, 2e-7);
     EXPECT_TRUE(ray) << i;
     EXPECT_TRUE(hit->n_object.isApprox((b - a).cross(c - a).normalized(), 1e-9)) << i;
+    // The reference: the same box as a convex hull, swept by conservative advancement on FCL
+    // distance. It stops within kSweepTolerance of the surface, so not later than the exact hit
+    // but for FCL's own error: its GJK distance of a convex hull runs up to ~2e-5 m long (seen
+    // here: 2.1e-5 where the box distance is 1.9e-6 m).
+    if (i % 4 == 0) {
+      Eigen::Matrix3Xd corners(3, 8);
+      for (int k = 0; k < 8; ++k)
+        corners.col(k) = 0.5 * Eigen::Vector3d((k & 1 ? 1 : -1) * size.x(), (k & 2 ? 1 : -1) * size.y(),
+                                               (k & 4 ? 1 : -1) * size.z());
+      const auto ref = object.sweep(g::Shape::convex(corners), X, d, max_distance);
+      ASSERT_TRUE(ref) << i;
+      EXPECT_LE(ref->distance, hit->distance + 3e-5) << i;
+      reference_gaps.push_back(hit->distance - ref->distance);
+    }
   }
   EXPECT_GT(hits, 400);
   EXPECT_GT(misses, 20);
+  // The reference stops within a few tolerances of the exact contact (measured over 94 sweeps:
+  // median 1.0e-5 m before it, 90 % within 1.8e-5 m, worst 6e-5 m).
+  ASSERT_GT(reference_gaps.size(), 80u);
+  std::sort(reference_gaps.begin(), reference_gaps.end());
+  EXPECT_LE(std::abs(reference_gaps[reference_gaps.size() / 2]), 2 * g::kSweepTolerance);
+  EXPECT_LE(reference_gaps[reference_gaps.size() * 9 / 10], 1e-4);  // measured 1.8e-5
 }
 
 // Closed form on the unit cube: a capsule tilted over the +x face, a sphere off a corner.

@@ -145,7 +145,9 @@ class ObjectProximity {
   /// Boxes are exact (separating axes per triangle on the library's AABB tree, nearest entry
   /// first) and the contact point is the centre of the touching patch on the first triangle.
   /// Other shapes use conservative advancement on distance() and report the first s found at
-  /// which the shape is within kSweepTolerance of the surface (its nearest point as contact).
+  /// which the shape is within kSweepTolerance of the surface (its nearest point as contact);
+  /// FCL's GJK distance of convex and capsule shapes runs up to ~3e-5 m long, so such a stop
+  /// may overlap the surface by that much.
   std::optional<SweepHit> sweep(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
                                 const Eigen::Vector3d& direction_object,
                                 double max_distance) const;
