@@ -42,6 +42,9 @@ using graspsynth::testing::slurp;
 const std::string kSource = GRASPSYNTH_SOURCE_DIR;
 const std::string kBinary = GRASPSYNTH_BINARY_DIR;
 const std::string kFranka = kSource + "/examples/hands/franka_hand.json";
+const std::string kAllegro = kSource + "/examples/hands/allegro_hand.json";
+const std::string kAllegroUrdf =
+    kSource + "/../shared/hands/allegro_hand/kuka_allegro_description/allegro_touch_sensor.urdf";
 const std::string kFrankaUrdf =
     kSource + "/../shared/hands/franka_panda_hand/franka_description/robots/franka_panda_gripper.urdf";
 
@@ -159,6 +162,30 @@ TEST(Hand, FrankaConfigLoadsMeshes) {
   EXPECT_TRUE(X[right].translation().isApprox(Eigen::Vector3d(0, -0.03, 0.0584 - 0.1025), 1e-9));
 }
 
+// The Allegro hand of ../shared: revolute fingers with mesh links whose filenames are relative
+// to two different folders (the URDF's own, and the asset root above it, given as mesh_dirs),
+// a thumb held in opposition by fixed_joints.
+TEST(Hand, AllegroConfigLoadsMeshesFromTwoFolders) {
+  if (!fs::exists(kAllegroUrdf)) GTEST_SKIP() << "shared Allegro hand not present: " << kAllegroUrdf;
+  const Hand hand = planner::loadHand(kAllegro);
+  EXPECT_EQ(hand.dof(), 4);
+  EXPECT_EQ(hand.links().front().name, "palm_link");  // not the mount above it
+  for (const char* name : {"index_link_1", "index_biotac_tip", "thumb_biotac_tip"}) {
+    const int l = hand.linkIndex(name);
+    ASSERT_GE(l, 0) << name;
+    ASSERT_EQ(hand.links()[l].shapes.size(), 1u) << name;
+    EXPECT_EQ(hand.links()[l].shapes[0].type, geometry::Shape::Type::Mesh) << name;
+  }
+  // fixed_joints hold their value; other unactuated joints sit at 0 clamped into their limits.
+  const Eigen::VectorXd v = hand.jointValues(hand.openJoints());
+  for (size_t j = 0; j < hand.joints().size(); ++j) {
+    const auto& joint = hand.joints()[j];
+    if (joint.name == "thumb_joint_0") EXPECT_DOUBLE_EQ(v[j], 1.4);
+    if (joint.name == "index_joint_2") EXPECT_DOUBLE_EQ(v[j], 0.3);
+    if (joint.name == "index_joint_0") EXPECT_DOUBLE_EQ(v[j], 0.0);
+  }
+}
+
 TEST(Hand, BadInputsNameTheProblem) {
   auto expectThrow = [](const std::string& arg, const std::string& needle) {
     try {
@@ -170,19 +197,36 @@ TEST(Hand, BadInputsNameTheProblem) {
   };
   expectThrow("no-such-hand", "neither a built-in hand");
   expectThrow(writeText("broken.json", "{\"root_link\": "), "not valid JSON");
-  const std::string urdf = writeText("tiny.urdf",
-      "<robot name='r'><link name='a'><collision><geometry><box size='0.01 0.01 0.01'/></geometry>"
-      "</collision></link><link name='b'><collision><geometry><mesh filename='package://nope/x.obj'/>"
-      "</geometry></collision></link><joint name='j' type='prismatic'><parent link='a'/>"
-      "<child link='b'/><axis xyz='0 1 0'/><limit lower='0' upper='0.04' effort='1' velocity='1'/>"
-      "</joint></robot>");
-  const std::string base = "\"urdf\": \"" + urdf + "\", \"contact_links\": [\"a\"], "
-                           "\"actuated_joints\": [{\"name\": \"j\", \"open\": 0.04, \"closed\": 0}]";
+  // A palm box 'a', a prismatic finger 'b' with the given geometry, a revolute joint 'k' to 'c'.
+  auto tinyHand = [](const std::string& name, const std::string& finger_geometry) {
+    const std::string urdf = writeText(name + ".urdf",
+        "<robot name='r'><link name='a'><collision><geometry><box size='0.01 0.01 0.01'/></geometry>"
+        "</collision></link><link name='b'><collision><geometry>" + finger_geometry +
+        "</geometry></collision></link><joint name='j' type='prismatic'><parent link='a'/>"
+        "<child link='b'/><axis xyz='0 1 0'/><limit lower='0' upper='0.04' effort='1' velocity='1'/>"
+        "</joint><link name='c'/><joint name='k' type='revolute'><parent link='a'/><child link='c'/>"
+        "<axis xyz='0 0 1'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>");
+    return "\"urdf\": \"" + urdf + "\", \"contact_links\": [\"a\"], "
+           "\"actuated_joints\": [{\"name\": \"j\", \"open\": 0.04, \"closed\": 0}]";
+  };
+  const std::string base = tinyHand("tiny_package", "<mesh filename='package://nope/x.obj'/>");
   expectThrow(writeText("c1.json", "{" + base + ", \"root_link\": \"zzz\"}"), "root_link");
   expectThrow(writeText("c2.json", "{" + base + ", \"root_link\": \"a\", \"bogus\": 1}"), "unknown field 'bogus'");
   expectThrow(writeText("c3.json", "{" + base + ", \"root_link\": \"a\"}"), "package 'nope'");
   expectThrow(writeText("c4.json", "{" + base + ", \"root_link\": \"a\", \"mu\": -1}"), "mu");
   expectThrow(writeText("c5.json", "{\"urdf\": \"/no/such.urdf\", \"root_link\": \"a\"}"), "/no/such.urdf");
+  // Relative mesh paths: the folders tried are named.
+  const std::string missing = tinyHand("tiny_missing", "<mesh filename='meshes/none.obj'/>") + ", \"root_link\": \"a\"";
+  expectThrow(writeText("c7.json", "{" + missing + ", \"mesh_dirs\": [\"/tmp/nowhere\"]}"),
+              "mesh 'meshes/none.obj' not found in " + tempDir() + ", /tmp/nowhere");
+  expectThrow(writeText("c8.json", "{" + missing + ", \"mesh_dirs\": \"x\"}"), "mesh_dirs: expected an array");
+  // fixed_joints.
+  const std::string boxes = tinyHand("tiny_boxes", "<box size='0.01 0.01 0.01'/>") + ", \"root_link\": \"a\"";
+  expectThrow(writeText("c9.json", "{" + boxes + ", \"fixed_joints\": {\"zz\": 0}}"), "fixed_joints.zz: no joint 'zz'");
+  expectThrow(writeText("c10.json", "{" + boxes + ", \"fixed_joints\": {\"j\": 0}}"), "fixed_joints.j: the joint is actuated");
+  expectThrow(writeText("c11.json", "{" + boxes + ", \"fixed_joints\": {\"k\": 2}}"), "fixed_joints.k: value 2.000000 outside the URDF limits");
+  expectThrow(writeText("c12.json", "{" + boxes + ", \"fixed_joints\": [1]}"), "fixed_joints: expected an object");
+  EXPECT_NO_THROW(planner::loadHand(writeText("c13.json", "{" + boxes + ", \"fixed_joints\": {\"k\": 0.5}}")));
 }
 
 TEST(SupportPlane, Parses) {
@@ -289,6 +333,17 @@ TEST(Plan, FrankaHandFindsGrasps) {
   const auto options = quickOptions(1000);
   const auto result = planner::planGrasps(hand, mesh, options);
   EXPECT_GE(result.grasps.size(), 3u);
+  checkGrasps(hand, mesh, result, options);
+}
+
+TEST(Plan, AllegroHandFindsGrasps) {
+  const std::string ball = kSource + "/../shared/meshes/ycb-like/056_tennis_ball/collision_vhacd.obj";
+  if (!fs::exists(kAllegroUrdf) || !fs::exists(ball)) GTEST_SKIP() << "shared Allegro hand or tennis ball not present";
+  const Hand hand = planner::loadHand(kAllegro);
+  const auto mesh = geometry::loadMesh(ball);
+  const auto options = quickOptions(64);
+  const auto result = planner::planGrasps(hand, mesh, options);
+  EXPECT_GE(result.grasps.size(), sanitized() ? 1u : 5u);
   checkGrasps(hand, mesh, result, options);
 }
 

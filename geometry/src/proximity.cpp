@@ -6,6 +6,7 @@
 #include "box_sweep.hpp"
 #include "triangle_bvh.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
@@ -93,6 +94,22 @@ struct Shape::Impl {
   double radius = 0.0;                                     // Sphere, Capsule, Cylinder
   double half_length = 0.0;                                // Capsule, Cylinder
   Eigen::Matrix3Xd points;                                 // Convex (hull vertices), Mesh
+  // Convex, Mesh: an enclosing capsule along the principal axis of the points (shape frame),
+  // for distanceLowerBound.
+  Eigen::Vector3d capsule_a = Eigen::Vector3d::Zero(), capsule_b = Eigen::Vector3d::Zero();
+  double capsule_radius = 0.0;
+
+  void fitCapsule() {
+    const Eigen::Vector3d mean = points.rowwise().mean();
+    const Eigen::Matrix3Xd centred = points.colwise() - mean;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(centred * centred.transpose());
+    const Eigen::Vector3d axis = eig.eigenvectors().col(2);  // largest eigenvalue
+    const Eigen::RowVectorXd t = axis.transpose() * centred;
+    capsule_a = mean + t.minCoeff() * axis;
+    capsule_b = mean + t.maxCoeff() * axis;
+    // Every point projects inside the segment, so its distance to the segment is to the line.
+    capsule_radius = (centred - axis * t).colwise().norm().maxCoeff();
+  }
 
   // max over the shape of d . x, shape frame.
   double support(const Eigen::Vector3d& d) const {
@@ -176,6 +193,7 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
       vertices, static_cast<int>(hull.triangles.cols()), faces);
   impl->bounding_radius = hull.vertices.colwise().norm().maxCoeff();
   impl->points = hull.vertices;
+  impl->fitCapsule();
   return Shape(impl);
 }
 
@@ -188,6 +206,7 @@ Shape Shape::mesh(const TriangleMesh& mesh) {
   impl->mesh.obb = buildModel<fcl::OBBd>(mesh);
   impl->bounding_radius = mesh.vertices.colwise().norm().maxCoeff();
   impl->points = mesh.vertices;
+  impl->fitCapsule();
   return Shape(impl);
 }
 
@@ -332,7 +351,7 @@ double ObjectProximity::distanceLowerBound(const Shape& shape,
                                           const Eigen::Isometry3d& X_object_shape,
                                           double cap) const {
   const Shape::Impl& si = shape.impl();
-  Eigen::Vector3d axis = Eigen::Vector3d::Zero();  // half segment, shape frame
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::Zero();  // shape frame
   double radius = si.bounding_radius;
   switch (si.type) {
     case Shape::Type::Sphere: radius = si.radius; break;
@@ -349,9 +368,13 @@ double ObjectProximity::distanceLowerBound(const Shape& shape,
       break;
     }
     case Shape::Type::Convex:
-    case Shape::Type::Mesh: break;
+    case Shape::Type::Mesh:
+      centre = 0.5 * (si.capsule_a + si.capsule_b);
+      axis = 0.5 * (si.capsule_b - si.capsule_a);
+      radius = si.capsule_radius;
+      break;
   }
-  const Eigen::Vector3d c = X_object_shape.translation(), a = X_object_shape.linear() * axis;
+  const Eigen::Vector3d c = X_object_shape * centre, a = X_object_shape.linear() * axis;
   const double d = impl_->rays.segmentDistance(c - a, c + a, cap + radius);
   return std::max(0.0, d - radius);
 }

@@ -6,6 +6,7 @@
 #include "graspsynth/geometry/mesh.hpp"
 
 #include <nlohmann/json.hpp>
+#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
@@ -48,10 +49,12 @@ std::string readFile(const std::string& path, const std::string& what) {
   return ss.str();
 }
 
-// Resolves a URDF mesh filename: package://NAME/rest via package_dirs, file:// and relative
-// paths against base_dir.
+// Resolves a URDF mesh filename: package://NAME/rest via package_dirs; file:// and relative
+// paths in the first of mesh_dirs (then base_dir) that holds the file, as URDF tools do (ROS and
+// Drake: the URDF's folder; asset-root conventions such as Isaac Gym's: a folder above it).
 std::string resolveMeshPath(const std::string& filename,
                             const std::map<std::string, std::string>& package_dirs,
+                            const std::vector<std::string>& mesh_dirs,
                             const std::string& base_dir, const std::string& link) {
   const std::string pkg = "package://";
   if (filename.rfind(pkg, 0) == 0) {
@@ -68,8 +71,20 @@ std::string resolveMeshPath(const std::string& filename,
   }
   std::string path = filename;
   if (path.rfind("file://", 0) == 0) path = path.substr(7);
-  if (fs::path(path).is_absolute() || base_dir.empty()) return path;
-  return (fs::path(base_dir) / path).lexically_normal().string();
+  if (fs::path(path).is_absolute()) return path;
+  std::vector<std::string> dirs = mesh_dirs;
+  if (!base_dir.empty() && std::find(dirs.begin(), dirs.end(), base_dir) == dirs.end())
+    dirs.push_back(base_dir);
+  if (dirs.empty()) return path;
+  std::string tried;
+  for (const std::string& dir : dirs) {
+    const std::string candidate = (fs::path(dir) / path).lexically_normal().string();
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec)) return candidate;
+    tried += (tried.empty() ? "" : ", ") + dir;
+  }
+  throw std::invalid_argument("link '" + link + "': mesh '" + filename + "' not found in " + tried +
+                              " (the URDF's folder, the config's mesh_dirs, the config's folder)");
 }
 
 Eigen::Vector3d readVec3(const json& j, const std::string& field) {
@@ -113,7 +128,7 @@ HandConfig parseHandConfig(const std::string& json_text, const std::string& base
                                 "tcp_offset", "approach_axis", "closing_axis",
                                 "actuated_joints", "contact_links", "mu", "max_width",
                                 "contact_model", "torsional_friction", "antipodal", "standoff",
-                                "pregrasp_distance", "description"};
+                                "pregrasp_distance", "mesh_dirs", "fixed_joints", "description"};
   for (auto it = j.begin(); it != j.end(); ++it) {
     bool ok = false;
     for (const char* k : known) ok = ok || it.key() == k;
@@ -136,8 +151,24 @@ HandConfig parseHandConfig(const std::string& json_text, const std::string& base
       fs::path p = readString(j["urdf"], "urdf");
       if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
       urdf_xml = readFile(p.lexically_normal().string(), "URDF file (field 'urdf')");
+      c.mesh_dirs.push_back(fs::absolute(p).lexically_normal().parent_path().string());
     } else if (urdf_xml.empty()) {
       throw std::invalid_argument("urdf: missing (path of the hand's URDF file)");
+    }
+    if (j.contains("mesh_dirs")) {
+      if (!j["mesh_dirs"].is_array())
+        throw std::invalid_argument("mesh_dirs: expected an array of directories");
+      for (size_t i = 0; i < j["mesh_dirs"].size(); ++i) {
+        fs::path dir = readString(j["mesh_dirs"][i], "mesh_dirs[" + std::to_string(i) + "]");
+        if (dir.is_relative() && !base_dir.empty()) dir = fs::path(base_dir) / dir;
+        c.mesh_dirs.push_back(dir.lexically_normal().string());
+      }
+    }
+    if (j.contains("fixed_joints")) {
+      if (!j["fixed_joints"].is_object())
+        throw std::invalid_argument("fixed_joints: expected an object {joint: value}");
+      for (auto it = j["fixed_joints"].begin(); it != j["fixed_joints"].end(); ++it)
+        c.fixed_joints[it.key()] = readNumber(it.value(), "fixed_joints." + it.key());
     }
     if (!j.contains("root_link")) throw std::invalid_argument("root_link: missing");
     c.root_link = readString(j["root_link"], "root_link");
@@ -218,6 +249,9 @@ Hand Hand::fromUrdf(const std::string& urdf_xml, const HandConfig& config,
                     const std::string& base_dir, const std::string& source) {
   const std::string pre = source + ": ";
   urdf::ModelInterfaceSharedPtr model;
+  // urdfdom warns on stderr about visual-only matters (undefined materials); parse errors still
+  // come back as a null model, reported below.
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
   try {
     model = urdf::parseURDF(urdf_xml);
   } catch (const std::exception& e) {
@@ -271,7 +305,8 @@ Hand Hand::fromUrdf(const std::string& urdf_xml, const HandConfig& config,
             }
             case urdf::Geometry::MESH: {
               auto* m = static_cast<const urdf::Mesh*>(col->geometry.get());
-              const std::string path = resolveMeshPath(m->filename, package_dirs, base_dir, link->name);
+              const std::string path =
+                  resolveMeshPath(m->filename, package_dirs, config.mesh_dirs, base_dir, link->name);
               geometry::TriangleMesh mesh;
               try {
                 mesh = geometry::loadMesh(path);
@@ -373,11 +408,23 @@ Hand Hand::fromUrdf(const std::string& urdf_xml, const HandConfig& config,
     a.joint = it->second;
     hj.actuated = static_cast<int>(i);
   }
-  for (const HandJoint& hj : hand.joints_)
-    if (hj.type != HandJoint::Type::Fixed && hj.actuated < 0 &&
-        (hj.mimic_of < 0 || hand.joints_[hj.mimic_of].actuated < 0)) {
-      // Unactuated joints stay at 0 (clamped into their limits); allowed, but say nothing.
-    }
+  // Joints neither actuated nor mimicking one hold their fixed_joints value, else 0 (clamped
+  // into their limits).
+  for (HandJoint& hj : hand.joints_) hj.fixed_value = std::clamp(0.0, hj.lower, hj.upper);
+  for (const auto& [name, value] : config.fixed_joints) {
+    const auto it = joint_index.find(name);
+    const std::string f = pre + "fixed_joints." + name + ": ";
+    if (it == joint_index.end())
+      throw std::invalid_argument(f + "no joint '" + name + "' below root_link '" + config.root_link + "'");
+    HandJoint& hj = hand.joints_[it->second];
+    if (hj.type == HandJoint::Type::Fixed) throw std::invalid_argument(f + "the joint is fixed in the URDF");
+    if (hj.actuated >= 0) throw std::invalid_argument(f + "the joint is actuated");
+    if (hj.mimic_of >= 0) throw std::invalid_argument(f + "the joint is a mimic joint");
+    if (value < hj.lower - 1e-9 || value > hj.upper + 1e-9)
+      throw std::invalid_argument(f + "value " + std::to_string(value) + " outside the URDF limits [" +
+                                  std::to_string(hj.lower) + ", " + std::to_string(hj.upper) + "]");
+    hj.fixed_value = value;
+  }
   for (size_t i = 0; i < config.contact_links.size(); ++i) {
     const int li = hand.linkIndex(config.contact_links[i]);
     if (li < 0)
@@ -470,7 +517,7 @@ Eigen::VectorXd Hand::jointValues(const Eigen::Ref<const Eigen::VectorXd>& q) co
   for (size_t i = 0; i < joints_.size(); ++i) {
     const HandJoint& j = joints_[i];
     if (j.mimic_of >= 0) v[i] = j.multiplier * v[j.mimic_of] + j.offset;
-    if (j.actuated < 0 && j.mimic_of < 0) v[i] = std::clamp(0.0, j.lower, j.upper);
+    if (j.actuated < 0 && j.mimic_of < 0) v[i] = j.fixed_value;
   }
   return v;
 }

@@ -128,7 +128,8 @@ class ObjectProximity {
 
   /// A cheap lower bound of distance(): the distance from the surface to a capsule enclosing
   /// the shape (the shape itself for spheres and capsules; a cylinder's axis with its radius; a
-  /// box's longest axis with the half-diagonal of the other two; a bounding sphere otherwise),
+  /// box's longest axis with the half-diagonal of the other two; for convex and mesh shapes a
+  /// capsule along the principal axis of their points),
   /// 0 when that capsule touches the surface, on the library's AABB tree. Results >= cap only
   /// mean "at least cap" (the search prunes there).
   double distanceLowerBound(const Shape& shape, const Eigen::Isometry3d& X_object_shape,

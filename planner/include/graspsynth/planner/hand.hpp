@@ -53,6 +53,7 @@ struct HandJoint {
   int mimic_of = -1;            ///< index of the joint this one mimics, -1 if none
   double multiplier = 1.0, offset = 0.0;
   int actuated = -1;            ///< index into Hand::actuated() when this joint is actuated
+  double fixed_value = 0.0;     ///< value when neither actuated nor mimicking (config fixed_joints)
 };
 
 struct ActuatedJoint {
@@ -78,14 +79,21 @@ struct HandConfig {
   bool antipodal = false;             ///< candidate generation uses antipodal pairs
   double standoff_min = 0.0, standoff_max = 0.03;  ///< TCP to surface point along approach [m]
   double pregrasp_distance = 0.05;    ///< pre-grasp: backed off along -approach [m]
+  /// Folders searched, in order, for relative mesh filenames of the URDF: the URDF file's folder,
+  /// then the config's `mesh_dirs` (relative to the config file).
+  std::vector<std::string> mesh_dirs;
+  /// Values of joints that are neither actuated nor mimic joints (others of those stay at 0,
+  /// clamped into their limits), e.g. a thumb's opposition or a finger spread.
+  std::map<std::string, double> fixed_joints;
 };
 
 /// Immutable hand model: kinematic tree of the root link's subtree, collision shapes, config.
 class Hand {
  public:
   /// Builds a hand from URDF text and a config. Mesh filenames are resolved against
-  /// package_dirs (package://NAME/...) or base_dir (relative paths). Throws std::invalid_argument
-  /// naming the link, joint, field or file on bad input.
+  /// package_dirs (package://NAME/...); relative ones in the first of config.mesh_dirs, then
+  /// base_dir, that holds the file. Throws std::invalid_argument naming the link, joint, field
+  /// or file on bad input.
   static Hand fromUrdf(const std::string& urdf_xml, const HandConfig& config,
                        const std::map<std::string, std::string>& package_dirs,
                        const std::string& base_dir, const std::string& source);
