@@ -110,6 +110,23 @@ TEST(Proximity, ShapeTypesClosedForm) {
   }
 }
 
+// Shapes touching the surface within FCL's GJK tolerance (which reports distance 0 and leaves
+// its nearest points unset there): distance() still returns points on the contact.
+TEST(Proximity, TouchingShapesGetTheirNearestPoints) {
+  const g::ObjectProximity object(g::makeBox({1, 1, 1}));
+  for (const g::Shape& shape : {g::Shape::capsule(0.1, 0.2), g::Shape::sphere(0.1), g::Shape::box({0.2, 0.2, 0.2})}) {
+    for (double gap : {0.0, 1e-7}) {
+      SCOPED_TRACE(std::to_string(static_cast<int>(shape.type())) + " gap " + std::to_string(gap));
+      const g::DistanceResult r = object.distance(shape, at({0.6 + gap, 0.0, 0.1}));
+      EXPECT_LE(std::abs(r.distance), 1e-6);
+      EXPECT_NEAR(r.p_object_on_object.x(), 0.5, 1e-6);
+      EXPECT_LE(r.p_object_on_object.cwiseAbs().maxCoeff(), 0.5 + 1e-6);
+      EXPECT_NEAR(r.p_object_on_shape.x(), 0.5 + gap, 2e-6);
+      EXPECT_LE((r.p_object_on_shape - Eigen::Vector3d(0.6, 0, 0.1)).norm(), shape.boundingRadius() + 1e-6);
+    }
+  }
+}
+
 TEST(Proximity, RayHitsCubeFaces) {
   const g::ObjectProximity object(g::makeBox({1, 1, 1}));
   auto hit = object.raycast({-2, 0.1, 0.2}, {1, 0, 0});

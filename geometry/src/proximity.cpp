@@ -344,6 +344,26 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
   const double err_local = std::abs((local - out.p_object_on_object).norm() - out.distance);
   const double err_world = std::abs((world - out.p_object_on_object).norm() - out.distance);
   out.p_object_on_shape = err_local <= err_world ? local : world;
+  // Touching within FCL's GJK tolerance (distance reported 0, no penetration): FCL 0.7 leaves
+  // the nearest points unset. Measure again 10 um off the touched triangle (clear of that
+  // tolerance) and move the shape's point back.
+  if (!(result.min_distance > 0.0) && out.triangle >= 0) {
+    constexpr double kLift = 1e-5;
+    const Eigen::Vector3d n = impl_->rays.faceNormals().col(out.triangle);
+    Eigen::Isometry3d lifted = X_object_shape;
+    lifted.translation() += kLift * n;
+    fcl::DistanceResultd again;
+    fcl::distance(impl_->distanceModel(), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
+                  lifted, request, again);
+    out.p_object_on_object = again.nearest_points[0];
+    const Eigen::Vector3d l2 = lifted * again.nearest_points[1], w2 = again.nearest_points[1];
+    const double d2 = std::max(0.0, again.min_distance);
+    out.p_object_on_shape = (std::abs((l2 - out.p_object_on_object).norm() - d2) <=
+                                     std::abs((w2 - out.p_object_on_object).norm() - d2)
+                                 ? l2
+                                 : w2) -
+                            kLift * n;
+  }
   return out;
 }
 
@@ -424,12 +444,19 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     out.p_object_contact = c + R * p_box;
     return out;
   }
-  // Conservative advancement: moving by less than the distance cannot reach the surface.
+  // Conservative advancement: moving by less than the distance cannot reach the surface. Far
+  // from it the cheap enclosing-capsule bound sets the step, within 0.6 mm FCL's distance.
   // A grazing motion that has not come within the tolerance after 200 steps stops where it is.
   Eigen::Isometry3d X = X_object_shape;
   double s = 0.0;
   for (int it = 0;; ++it) {
     X.translation() = X_object_shape.translation() + s * u;
+    const double bound = distanceLowerBound(shape, X);
+    if (bound > 0.6e-3 && it < 200) {
+      s += bound - 0.5 * kSweepTolerance;
+      if (s > max_distance) return std::nullopt;
+      continue;
+    }
     const DistanceResult r = distance(shape, X);
     if (r.colliding || r.distance <= kSweepTolerance || it == 200) {
       SweepHit out;
