@@ -1,4 +1,5 @@
-// Runs build/bin/graspsynth from a test and captures its exit code, stdout and stderr.
+// Shared by the planner and bench tests: runs build/bin/graspsynth and captures its exit code,
+// stdout and stderr; tells whether the tests run under the sanitizers.
 #pragma once
 
 #include <cstdlib>
@@ -9,6 +10,9 @@
 #include <sys/wait.h>
 
 namespace graspsynth::testing {
+
+/// scripts/test.sh sets GRASPSYNTH_SANITIZED=1 for the ASan + UBSan run (~10x slower).
+inline bool sanitized() { return std::getenv("GRASPSYNTH_SANITIZED") != nullptr; }
 
 inline std::string slurp(const std::string& path) {
   std::ifstream in(path);

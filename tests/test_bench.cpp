@@ -29,13 +29,12 @@ namespace {
 
 using graspsynth::testing::CliResult;
 using graspsynth::testing::runGraspsynth;
+using graspsynth::testing::sanitized;
 using graspsynth::testing::slurp;
 
 const std::string kSource = GRASPSYNTH_SOURCE_DIR;
 const std::string kBinary = GRASPSYNTH_BINARY_DIR;
 const std::string kYcb = kSource + "/../shared/meshes/ycb-like";
-
-bool sanitized() { return std::getenv("GRASPSYNTH_SANITIZED") != nullptr; }
 
 std::string tempDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() /

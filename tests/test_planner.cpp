@@ -37,6 +37,7 @@ namespace {
 
 using graspsynth::testing::CliResult;
 using graspsynth::testing::runGraspsynth;
+using graspsynth::testing::sanitized;
 using graspsynth::testing::slurp;
 
 const std::string kSource = GRASPSYNTH_SOURCE_DIR;
@@ -47,8 +48,6 @@ const std::string kAllegroUrdf =
     kSource + "/../shared/hands/allegro_hand/kuka_allegro_description/allegro_touch_sensor.urdf";
 const std::string kFrankaUrdf =
     kSource + "/../shared/hands/franka_panda_hand/franka_description/robots/franka_panda_gripper.urdf";
-
-bool sanitized() { return std::getenv("GRASPSYNTH_SANITIZED") != nullptr; }
 
 std::string tempDir() {
   const fs::path dir = fs::temp_directory_path() / ("graspsynth_planner_test_" + std::to_string(::getpid()));
@@ -180,9 +179,15 @@ TEST(Hand, AllegroConfigLoadsMeshesFromTwoFolders) {
   const Eigen::VectorXd v = hand.jointValues(hand.openJoints());
   for (size_t j = 0; j < hand.joints().size(); ++j) {
     const auto& joint = hand.joints()[j];
-    if (joint.name == "thumb_joint_0") EXPECT_DOUBLE_EQ(v[j], 1.4);
-    if (joint.name == "index_joint_2") EXPECT_DOUBLE_EQ(v[j], 0.3);
-    if (joint.name == "index_joint_0") EXPECT_DOUBLE_EQ(v[j], 0.0);
+    if (joint.name == "thumb_joint_0") {
+      EXPECT_DOUBLE_EQ(v[j], 1.4);
+    }
+    if (joint.name == "index_joint_2") {
+      EXPECT_DOUBLE_EQ(v[j], 0.3);
+    }
+    if (joint.name == "index_joint_0") {
+      EXPECT_DOUBLE_EQ(v[j], 0.0);
+    }
   }
 }
 

@@ -339,11 +339,15 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
   if (result.b1 >= 0 && result.b1 < impl_->mesh.triangles.cols()) out.triangle = result.b1;
   // FCL 0.7 returns the shape's nearest point in the shape frame for BVH-vs-primitive pairs and
   // in the object frame for BVH-vs-BVH: take whichever is consistent with the distance.
-  const Eigen::Vector3d local = X_object_shape * result.nearest_points[1];
-  const Eigen::Vector3d world = result.nearest_points[1];
-  const double err_local = std::abs((local - out.p_object_on_object).norm() - out.distance);
-  const double err_world = std::abs((world - out.p_object_on_object).norm() - out.distance);
-  out.p_object_on_shape = err_local <= err_world ? local : world;
+  auto shapePoint = [](const fcl::DistanceResultd& r, const Eigen::Isometry3d& X) {
+    const Eigen::Vector3d local = X * r.nearest_points[1], world = r.nearest_points[1];
+    const double d = std::max(0.0, r.min_distance);
+    return std::abs((local - r.nearest_points[0]).norm() - d) <=
+                   std::abs((world - r.nearest_points[0]).norm() - d)
+               ? local
+               : world;
+  };
+  out.p_object_on_shape = shapePoint(result, X_object_shape);
   // Touching within FCL's GJK tolerance (distance reported 0, no penetration): FCL 0.7 leaves
   // the nearest points unset. Measure again 10 um off the touched triangle (clear of that
   // tolerance) and move the shape's point back.
@@ -356,13 +360,7 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
     fcl::distance(impl_->distanceModel(), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
                   lifted, request, again);
     out.p_object_on_object = again.nearest_points[0];
-    const Eigen::Vector3d l2 = lifted * again.nearest_points[1], w2 = again.nearest_points[1];
-    const double d2 = std::max(0.0, again.min_distance);
-    out.p_object_on_shape = (std::abs((l2 - out.p_object_on_object).norm() - d2) <=
-                                     std::abs((w2 - out.p_object_on_object).norm() - d2)
-                                 ? l2
-                                 : w2) -
-                            kLift * n;
+    out.p_object_on_shape = shapePoint(again, lifted) - kLift * n;
   }
   return out;
 }
@@ -445,14 +443,14 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     return out;
   }
   // Conservative advancement: moving by less than the distance cannot reach the surface. Far
-  // from it the cheap enclosing-capsule bound sets the step, within 0.6 mm FCL's distance.
+  // from it the cheap enclosing-capsule bound sets the step, within kExactDistanceBelow FCL's.
   // A grazing motion that has not come within the tolerance after 200 steps stops where it is.
   Eigen::Isometry3d X = X_object_shape;
   double s = 0.0;
   for (int it = 0;; ++it) {
     X.translation() = X_object_shape.translation() + s * u;
     const double bound = distanceLowerBound(shape, X);
-    if (bound > 0.6e-3 && it < 200) {
+    if (bound > kExactDistanceBelow && it < 200) {
       s += bound - 0.5 * kSweepTolerance;
       if (s > max_distance) return std::nullopt;
       continue;

@@ -190,21 +190,8 @@ double segmentSegmentDistance2(const Eigen::Vector3d& p1, const Eigen::Vector3d&
 double segmentTriangleDistance2(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
                                 const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                                 const Eigen::Vector3d& e2) {
-  const Eigen::Vector3d d = p1 - p0;
-  {
-    const Eigen::Vector3d pv = d.cross(e2);
-    const double det = e1.dot(pv);
-    if (det != 0.0) {
-      const double inv = 1.0 / det;
-      const Eigen::Vector3d s = p0 - v0;
-      const double u = s.dot(pv) * inv;
-      if (u >= 0.0 && u <= 1.0) {
-        const Eigen::Vector3d q = s.cross(e1);
-        const double v = d.dot(q) * inv, t = e2.dot(q) * inv;
-        if (v >= 0.0 && u + v <= 1.0 && t >= 0.0 && t <= 1.0) return 0.0;
-      }
-    }
-  }
+  double t;
+  if (TriangleBvh::rayTriangle(v0, e1, e2, p0, p1 - p0, 1.0, t)) return 0.0;
   const Eigen::Vector3d a = v0, b = v0 + e1, c = v0 + e2;
   double best = (closestOnTriangle(p0, a, b, c) - p0).squaredNorm();
   best = std::min(best, (closestOnTriangle(p1, a, b, c) - p1).squaredNorm());
@@ -218,45 +205,17 @@ double segmentTriangleDistance2(const Eigen::Vector3d& p0, const Eigen::Vector3d
 
 double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
                                     double cap) const {
-  if (nodes_.empty()) return cap;
   const Eigen::Vector3d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
-  // Lower bound for a node: the distance between its box and the segment's box.
-  auto boxBound2 = [&](const Node& n) {
-    const Eigen::Vector3d gap = (n.lo - hi).cwiseMax(lo - n.hi).cwiseMax(0.0);
-    return gap.squaredNorm();
-  };
   double best2 = cap * cap;
-  struct Entry {
-    int node;
-    double d2;
-  };
-  Entry stack[128];
-  int top = 0;
-  stack[top++] = Entry{0, boxBound2(nodes_[0])};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (e.d2 >= best2) continue;
-    const Node& node = nodes_[static_cast<std::size_t>(e.node)];
-    if (node.count > 0) {
-      for (int s = node.left_or_start; s < node.left_or_start + node.count; ++s) {
+  nearestFirst(
+      best2, 0.0,
+      [&](const Node& n) {  // squared distance between the node's box and the segment's box
+        return (n.lo - hi).cwiseMax(lo - n.hi).cwiseMax(0.0).squaredNorm();
+      },
+      [&](int s) {
         const Tri& tri = tris_[static_cast<std::size_t>(s)];
         best2 = std::min(best2, segmentTriangleDistance2(p0, p1, tri.v0, tri.e1, tri.e2));
-      }
-      if (best2 == 0.0) return 0.0;
-      continue;
-    }
-    const int l = e.node + 1, r = node.left_or_start;
-    const double dl = boxBound2(nodes_[static_cast<std::size_t>(l)]);
-    const double dr = boxBound2(nodes_[static_cast<std::size_t>(r)]);
-    // Nearer child on top of the stack.
-    if (dl < dr) {
-      if (dr < best2) stack[top++] = Entry{r, dr};
-      if (dl < best2) stack[top++] = Entry{l, dl};
-    } else {
-      if (dl < best2) stack[top++] = Entry{l, dl};
-      if (dr < best2) stack[top++] = Entry{r, dr};
-    }
-  }
+      });
   return std::sqrt(best2);
 }
 

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -49,6 +50,12 @@ class TriangleBvh {
 
   const Eigen::Matrix3Xd& faceNormals() const { return normals_; }
 
+  /// Moeller-Trumbore: the closed triangle (v0, v0 + e1, v0 + e2) is crossed by
+  /// origin + t * direction at some 0 <= t <= t_max (set in t).
+  static bool rayTriangle(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                          const Eigen::Vector3d& e2, const Eigen::Vector3d& origin,
+                          const Eigen::Vector3d& direction, double t_max, double& t);
+
  private:
   struct Node {
     Eigen::Vector3d lo, hi;
@@ -60,11 +67,13 @@ class TriangleBvh {
   };
 
   int build(int begin, int end, std::vector<Eigen::Vector3d>& centroids);
+  /// Depth-first search, nearer child first, of the nodes whose lower bound does not exceed
+  /// `best`: bound(node) gives that bound (+inf: nothing in the node counts), leaf(slot) tests
+  /// one triangle slot and may lower `best`. Stops once best <= floor.
+  template <class Bound, class Leaf>
+  void nearestFirst(double& best, double floor, Bound&& bound, Leaf&& leaf) const;
   bool rayBox(const Node& node, const Eigen::Vector3d& origin, const Eigen::Vector3d& inv_dir,
               const Eigen::Vector3d& grow, double t_max, double& t_enter) const;
-  static bool rayTriangle(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
-                          const Eigen::Vector3d& e2, const Eigen::Vector3d& origin,
-                          const Eigen::Vector3d& direction, double t_max, double& t);
 
   std::vector<Node> nodes_;
   std::vector<int> order_;  ///< leaf slot -> triangle index
@@ -101,59 +110,60 @@ void TriangleBvh::all(const Eigen::Vector3d& origin, const Eigen::Vector3d& dire
   }
 }
 
+template <class Bound, class Leaf>
+void TriangleBvh::nearestFirst(double& best, double floor, Bound&& bound, Leaf&& leaf) const {
+  if (nodes_.empty()) return;
+  struct Entry {
+    int node;
+    double bound;
+  };
+  Entry stack[128];
+  int top = 0;
+  stack[top++] = Entry{0, bound(nodes_[0])};
+  while (top > 0 && best > floor) {
+    const Entry e = stack[--top];
+    if (e.bound > best) continue;
+    const Node& node = nodes_[static_cast<std::size_t>(e.node)];
+    if (node.count > 0) {
+      for (int s = node.left_or_start; s < node.left_or_start + node.count; ++s) leaf(s);
+      continue;
+    }
+    const int l = e.node + 1, r = node.left_or_start;
+    const double bl = bound(nodes_[static_cast<std::size_t>(l)]);
+    const double br = bound(nodes_[static_cast<std::size_t>(r)]);
+    // Push the farther child first so the nearer is popped first.
+    const Entry near = bl < br ? Entry{l, bl} : Entry{r, br};
+    const Entry far = bl < br ? Entry{r, br} : Entry{l, bl};
+    if (far.bound <= best) stack[top++] = far;
+    if (near.bound <= best) stack[top++] = near;
+  }
+}
+
 template <class Leaf>
 std::optional<std::pair<double, int>> TriangleBvh::firstSwept(const Eigen::Vector3d& origin,
                                                               const Eigen::Vector3d& direction,
                                                               const Eigen::Vector3d& grow,
                                                               double t_max, Leaf&& leaf) const {
-  if (nodes_.empty()) return std::nullopt;
   const Eigen::Vector3d inv = direction.cwiseInverse();
   std::optional<std::pair<double, int>> best;
   double best_t = t_max;
-  struct Entry {
-    int node;
-    double t;
-  };
-  Entry stack[128];
-  int top = 0;
-  double t_root;
-  if (!rayBox(nodes_[0], origin, inv, grow, best_t, t_root)) return std::nullopt;
-  stack[top++] = Entry{0, t_root};
-  while (top > 0) {
-    const Entry e = stack[--top];
-    if (e.t > best_t) continue;
-    const Node& node = nodes_[static_cast<std::size_t>(e.node)];
-    if (node.count > 0) {
-      for (int s = node.left_or_start; s < node.left_or_start + node.count; ++s) {
-        const Tri& tri = tris_[static_cast<std::size_t>(s)];
+  nearestFirst(
+      best_t, -std::numeric_limits<double>::infinity(),
+      [&](const Node& node) {
         double t;
+        return rayBox(node, origin, inv, grow, std::numeric_limits<double>::infinity(), t)
+                   ? t
+                   : std::numeric_limits<double>::infinity();
+      },
+      [&](int s) {
+        const Tri& tri = tris_[static_cast<std::size_t>(s)];
         const int triangle = order_[static_cast<std::size_t>(s)];
+        double t;
         if (leaf(triangle, tri.v0, tri.e1, tri.e2, best_t, t) && t <= best_t) {
           best_t = t;
           best = std::make_pair(t, triangle);
         }
-      }
-      continue;
-    }
-    const int l = e.node + 1, r = node.left_or_start;
-    double tl, tr;
-    const bool hl = rayBox(nodes_[static_cast<std::size_t>(l)], origin, inv, grow, best_t, tl);
-    const bool hr = rayBox(nodes_[static_cast<std::size_t>(r)], origin, inv, grow, best_t, tr);
-    // Push the farther child first so the nearer is popped first.
-    if (hl && hr) {
-      if (tl < tr) {
-        stack[top++] = Entry{r, tr};
-        stack[top++] = Entry{l, tl};
-      } else {
-        stack[top++] = Entry{l, tl};
-        stack[top++] = Entry{r, tr};
-      }
-    } else if (hl) {
-      stack[top++] = Entry{l, tl};
-    } else if (hr) {
-      stack[top++] = Entry{r, tr};
-    }
-  }
+      });
   return best;
 }
 

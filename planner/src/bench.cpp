@@ -1,6 +1,8 @@
 // Planner benchmarks: mesh sets, variants, records, summaries and SVG plots (see bench.hpp).
 #include "graspsynth/planner/bench.hpp"
 
+#include "splitmix.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -195,12 +197,6 @@ std::string applyVariant(const std::string& name, const Hand& hand, PlanOptions&
 }
 
 namespace {
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 0xcbf29ce484222325ull;
   for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ull;
@@ -210,11 +206,11 @@ std::uint64_t fnv1a(const std::string& s) {
 
 std::uint64_t runSeed(std::uint64_t base, const std::string& mesh, const std::string& hand,
                       const std::string& variant, int run) {
-  std::uint64_t h = mix(base);
-  h = mix(h ^ fnv1a(mesh));
-  h = mix(h ^ fnv1a(hand));
-  h = mix(h ^ fnv1a(variant));
-  h = mix(h ^ static_cast<std::uint64_t>(run));
+  std::uint64_t h = splitmix64(base);
+  h = splitmix64(h ^ fnv1a(mesh));
+  h = splitmix64(h ^ fnv1a(hand));
+  h = splitmix64(h ^ fnv1a(variant));
+  h = splitmix64(h ^ static_cast<std::uint64_t>(run));
   return h >> 1;  // below 2^63: prints the same as signed and unsigned
 }
 

@@ -268,15 +268,14 @@ double GraspEvaluator::linkDistance(int link, const std::vector<Eigen::Isometry3
 }
 
 // Far from the object the cheap enclosing-capsule bound of ObjectProximity drives the
-// advancement (any lower bound keeps it conservative); within kExactBelow the exact FCL
-// distance takes over, so the stop test (<= stop_distance) is on the true distance.
+// advancement (any lower bound keeps it conservative); within geometry::kExactDistanceBelow the
+// exact FCL distance takes over, so the stop test (<= stop_distance) is on the true distance.
 double GraspEvaluator::linkDistanceBound(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
                                          const Eigen::Isometry3d& X_object_tcp) const {
-  constexpr double kExactBelow = 0.6e-3;
   double bound = std::numeric_limits<double>::infinity();
   for (const LinkShape& s : hand_.links()[link].shapes)
     bound = std::min(bound, object_.distanceLowerBound(s.shape, X_object_tcp * X_tcp_link[link] * s.X_link_shape, bound));
-  if (bound > kExactBelow) return bound;
+  if (bound > geometry::kExactDistanceBelow) return bound;
   return linkDistance(link, X_tcp_link, X_object_tcp, nullptr, nullptr);
 }
 
@@ -314,38 +313,6 @@ quality::QualityResult GraspEvaluator::score(const std::vector<GraspContact>& co
   }
 }
 
-namespace {
-
-// Outward normal of the triangle nearest to p (brute force; the fallback when a ray is degenerate).
-Eigen::Vector3d nearestTriangleNormal(const geometry::ObjectProximity& object, const Eigen::Vector3d& p) {
-  const auto& mesh = object.mesh();
-  double best = std::numeric_limits<double>::infinity();
-  int best_t = 0;
-  for (int t = 0; t < mesh.triangles.cols(); ++t) {
-    const Eigen::Vector3d a = mesh.vertices.col(mesh.triangles(0, t));
-    const Eigen::Vector3d b = mesh.vertices.col(mesh.triangles(1, t));
-    const Eigen::Vector3d c = mesh.vertices.col(mesh.triangles(2, t));
-    // Cheap proxy: distance to the plane plus distance to the centroid (exact enough to pick the
-    // face a point on the surface lies on).
-    const Eigen::Vector3d n = object.faceNormals().col(t);
-    const double d = std::abs((p - a).dot(n)) + 1e-3 * (p - (a + b + c) / 3).norm();
-    const Eigen::Vector3d e0 = b - a, e1 = c - a, vp = p - a;
-    const double d00 = e0.dot(e0), d01 = e0.dot(e1), d11 = e1.dot(e1);
-    const double d20 = vp.dot(e0), d21 = vp.dot(e1), den = d00 * d11 - d01 * d01;
-    if (den <= 0) continue;
-    const double v = (d11 * d20 - d01 * d21) / den, w = (d00 * d21 - d01 * d20) / den;
-    const double outside = std::max(0.0, -v) + std::max(0.0, -w) + std::max(0.0, v + w - 1);
-    const double score = d + outside * std::sqrt(d00 + d11);
-    if (score < best) {
-      best = score;
-      best_t = t;
-    }
-  }
-  return object.faceNormals().col(best_t);
-}
-
-}  // namespace
-
 GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in,
                                         bool check_open_hand) const {
   GraspCandidate cand;
@@ -364,6 +331,7 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
   struct Swept {
     int link, shape;
     Eigen::Vector3d u;  ///< unit sweep direction, object frame
+    double travel;      ///< length of the full sweep (t = 0 -> 1) [m]
     std::optional<geometry::SweepHit> hit;
     double gap;
   };
@@ -381,7 +349,6 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
       // half the stop distance.
       X = hand_.linkPosesFromJoints(v);
       const size_t first = swept.size();
-      std::vector<double> travel;
       double t_stop = 1.0;
       for (size_t i = 0; i < m.links.size(); ++i) {
         const int l = m.links[i];
@@ -392,15 +359,14 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
         for (size_t k = 0; k < shapes.size(); ++k) {
           const Eigen::Isometry3d Xs = X_object_tcp * X[l] * shapes[k].X_link_shape;
           const auto hit = object_.sweep(shapes[k].shape, Xs, w, len);
-          swept.push_back(Swept{l, static_cast<int>(k), w / len, hit, 0.0});
-          travel.push_back(len);
+          swept.push_back(Swept{l, static_cast<int>(k), w / len, len, hit, 0.0});
           if (hit) t_stop = std::min(t_stop, (hit->distance - 0.5 * options_.stop_distance) / len);
         }
       }
       const double t = std::clamp(t_stop, 0.0, 1.0);
       setT(t);
       for (size_t i = first; i < swept.size(); ++i)
-        swept[i].gap = swept[i].hit ? swept[i].hit->distance - t * travel[i - first]
+        swept[i].gap = swept[i].hit ? swept[i].hit->distance - t * swept[i].travel
                                     : std::numeric_limits<double>::infinity();
       continue;
     }
@@ -473,8 +439,9 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
         c.point = r.p_object_on_object;
         c.gap = r.distance;
         dir = r.p_object_on_object - r.p_object_on_shape;
+        // The nearest triangle's normal (FCL reports it), else the shape's side of the gap.
         c.normal = r.triangle >= 0 ? Eigen::Vector3d(object_.faceNormals().col(r.triangle))
-                                   : nearestTriangleNormal(object_, c.point);
+                                   : Eigen::Vector3d(-dir.normalized());
         if (dir.norm() > 1e-7) {  // the face the nearest point is on, seen from the shape
           const auto hit = object_.raycast(r.p_object_on_shape, dir, dir.norm() + 1e-4);
           if (hit) c.normal = hit->n_object_hit;

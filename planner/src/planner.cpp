@@ -1,6 +1,8 @@
 // The OMPL grasp search (see planner.hpp for the design and the determinism contract).
 #include "graspsynth/planner/planner.hpp"
 
+#include "splitmix.hpp"
+
 #include "graspsynth/geometry/mass_properties.hpp"
 #include "graspsynth/geometry/sampling.hpp"
 
@@ -44,13 +46,6 @@ void validate(const PlanOptions& o) {
 }
 
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 struct SearchContext {
   const Hand& hand;
@@ -265,6 +260,12 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
   result.setup_time_s = elapsed();
   std::vector<Found> found;
   std::vector<size_t> ranked;  // indices into found, best first
+  // Distinct: at least min_pose_distance from every pose already chosen.
+  auto farFromAll = [&options](const auto& chosen, const Eigen::Isometry3d& X, auto poseOf) {
+    for (const auto& c : chosen)
+      if (poseDistance(poseOf(c), X, options.rotation_weight) < options.min_pose_distance) return false;
+    return true;
+  };
   auto better = [&found](size_t a, size_t b) {
     const Found& x = found[a];
     const Found& y = found[b];
@@ -364,10 +365,8 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
     elites.clear();
     for (size_t i : ranked) {
       if (static_cast<int>(elites.size()) >= options.elite_count) break;
-      bool distinct = true;
-      for (const auto& e : elites)
-        distinct = distinct && poseDistance(e, found[i].cand.X_object_tcp, options.rotation_weight) >= options.min_pose_distance;
-      if (distinct) elites.push_back(found[i].cand.X_object_tcp);
+      if (farFromAll(elites, found[i].cand.X_object_tcp, [](const Eigen::Isometry3d& X) { return X; }))
+        elites.push_back(found[i].cand.X_object_tcp);
     }
     if (options.progress) {
       double frac = static_cast<double>(next_batch) / static_cast<double>(total_batches);
@@ -386,10 +385,9 @@ PlanResult planGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, cons
   for (size_t i : ranked) {
     Found& f = found[i];
     if (static_cast<int>(result.grasps.size()) >= options.num_grasps) break;
-    bool distinct = true;
-    for (const auto& g : result.grasps)
-      distinct = distinct && poseDistance(g.X_object_tcp, f.cand.X_object_tcp, options.rotation_weight) >= options.min_pose_distance;
-    if (!distinct) continue;
+    if (!farFromAll(result.grasps, f.cand.X_object_tcp,
+                    [](const GraspCandidate& g) { return g.X_object_tcp; }))
+      continue;
     if (options.check_approach) {
       const Eigen::Isometry3d X_pre =
           f.cand.X_object_tcp * Eigen::Translation3d(-hand.config().pregrasp_distance * approach);

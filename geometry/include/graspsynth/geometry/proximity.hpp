@@ -89,6 +89,10 @@ struct PenetrationResult {
 /// Gap at which sweep()'s conservative advancement (shapes other than boxes) stops, m.
 constexpr double kSweepTolerance = 1.0e-5;
 
+/// Conservative advancement (sweep(), the planner's closing of rotating fingers) steps on the
+/// cheap distanceLowerBound() while it exceeds this, on the exact distance() below it, m.
+constexpr double kExactDistanceBelow = 0.6e-3;
+
 /// First contact of a translating shape (sweep()).
 struct SweepHit {
   double distance = 0.0;  ///< travel along the unit direction to the first contact, m
