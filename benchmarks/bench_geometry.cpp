@@ -2,15 +2,20 @@
 // triangles; falls back to meshes/bottle.obj when ../shared is absent): load time (the own
 // readers against assimp; `bench_geometry --load-table [REPS]` times every shared YCB mesh with
 // both, interleaved, and prints the medians and ratios), BVH build,
-// FCL collide/distance/penetration per query for each bounding-volume type, ray casts with
+// collide/distance/penetration per query on the own AABB tree and on FCL's BVH of each
+// bounding-volume type (the reference), ray casts with
 // the library's AABB tree against a brute-force loop over all triangles (the reference), and
 // finger sweeps (exact box sweep against conservative advancement on FCL distance).
 #include "graspsynth/geometry/mass_properties.hpp"
 #include "graspsynth/geometry/mesh.hpp"
+#include "graspsynth/geometry/primitives.hpp"
 #include "graspsynth/geometry/proximity.hpp"
 #include "graspsynth/geometry/sampling.hpp"
 
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -90,15 +95,18 @@ const Fixture& fixture(int object) {
   return f;
 }
 
+// bv 0..2: FCL's BVH of that type (the reference); 3: the library's own AABB tree (default).
 g::ProximityOptions bvOptions(int bv) {
   g::ProximityOptions o;
+  if (bv == 3) return o;
+  o.object_tree = g::ObjectTree::Fcl;
   o.collision_bv = static_cast<g::BvType>(bv);
   o.distance_bv = o.collision_bv == g::BvType::OBB ? g::BvType::OBBRSS : o.collision_bv;
   return o;
 }
 
 void setLabel(benchmark::State& state, int object, int bv = -1) {
-  static const char* kBv[] = {"OBBRSS", "RSS", "OBB"};
+  static const char* kBv[] = {"FCL OBBRSS", "FCL RSS", "FCL OBB", "own AABB"};
   std::string label = kObjects[static_cast<std::size_t>(object)];
   if (bv >= 0) label += std::string("/") + kBv[bv];
   state.SetLabel(label + " tris=" + std::to_string(fixture(object).mesh.triangles.cols()));
@@ -131,10 +139,15 @@ BENCHMARK(BM_MassProperties)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 void BM_BuildProximity(benchmark::State& state) {
   const Fixture& f = fixture(static_cast<int>(state.range(0)));
   const g::ProximityOptions options = bvOptions(static_cast<int>(state.range(1)));
-  for (auto _ : state) g::ObjectProximity object(f.mesh, options);
+  const g::Shape sphere = g::Shape::sphere(0.01);
+  for (auto _ : state) {
+    g::ObjectProximity object(f.mesh, options);
+    // FCL's trees are built on their first query.
+    benchmark::DoNotOptimize(object.distance(sphere, Eigen::Isometry3d::Identity()));
+  }
   setLabel(state, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
 }
-BENCHMARK(BM_BuildProximity)->ArgsProduct({{0}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildProximity)->ArgsProduct({{0}, {0, 1, 2, 3}})->Unit(benchmark::kMillisecond);
 
 // One query per iteration, cycling over 512 near-surface poses.
 template <class Query>
@@ -159,14 +172,14 @@ void BM_Collide(benchmark::State& state) {
     return o.collides(s, X);
   });
 }
-BENCHMARK(BM_Collide)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Collide)->ArgsProduct({{0, 1, 2}, {0, 1, 2, 3}})->Unit(benchmark::kMicrosecond);
 
 void BM_Distance(benchmark::State& state) {
   runQueries(state, true, [](const g::ObjectProximity& o, const g::Shape& s, const Eigen::Isometry3d& X) {
     return o.distance(s, X).colliding;
   });
 }
-BENCHMARK(BM_Distance)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Distance)->ArgsProduct({{0, 1, 2}, {0, 1, 3}})->Unit(benchmark::kMicrosecond);
 
 // The closed-form lower bound (exact for this capsule) against FCL's distance above.
 void BM_DistanceLowerBound(benchmark::State& state) {
@@ -174,14 +187,14 @@ void BM_DistanceLowerBound(benchmark::State& state) {
     return o.distanceLowerBound(s, X) <= 0.0;
   });
 }
-BENCHMARK(BM_DistanceLowerBound)->ArgsProduct({{0, 1, 2}, {0}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_DistanceLowerBound)->ArgsProduct({{0, 1, 2}, {3}})->Unit(benchmark::kMicrosecond);
 
 void BM_Penetration(benchmark::State& state) {
   runQueries(state, false, [](const g::ObjectProximity& o, const g::Shape& s, const Eigen::Isometry3d& X) {
     return o.penetration(s, X).colliding;
   });
 }
-BENCHMARK(BM_Penetration)->ArgsProduct({{0}, {0, 1, 2}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Penetration)->ArgsProduct({{0}, {0, 1, 2, 3}})->Unit(benchmark::kMicrosecond);
 
 void BM_Raycast(benchmark::State& state) {
   const int object = static_cast<int>(state.range(0));
@@ -319,9 +332,87 @@ int loadTable(int reps) {
   return 0;
 }
 
+// A smooth solid of revolution with about `triangles` triangles of even size (the size a
+// dense scan gives): 0.15 m tall, radius 3-4 cm.
+g::TriangleMesh revolved(long triangles) {
+  const int segments = static_cast<int>(std::lround(std::sqrt(triangles)));
+  const int rings = static_cast<int>(triangles / (2 * segments)) + 1;
+  std::vector<std::pair<double, double>> profile{{0.0, 0.0}};
+  for (int i = 1; i < rings; ++i) {
+    const double t = static_cast<double>(i) / rings;
+    profile.push_back({0.03 + 0.01 * std::sin(M_PI * t), 0.15 * t});
+  }
+  profile.push_back({0.0, 0.15});
+  return g::makeRevolved(profile, segments);
+}
+
+// Peak RSS [MiB] of a child process running argv (ru_maxrss of wait4); -1 when it failed.
+double childPeakRss(const std::vector<std::string>& args) {
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) _exit(127);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  if (pid < 0 || wait4(pid, &status, 0, &usage) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return -1;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+// Peak RSS of `graspsynth inspect` and `graspsynth plan` (each built-in hand; a short budget:
+// the memory is the object's trees, not the search) on revolved meshes of 125k..1M triangles,
+// and the least-squares line through them (bytes per triangle + a constant).
+int memoryTable(const std::string& self) {
+  const std::string exe = std::filesystem::path(self).parent_path() / "graspsynth";
+  const std::string dir = std::filesystem::temp_directory_path() / ("bench_memory." + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::vector<long> sizes{125000, 250000, 500000, 1000000};
+  const std::vector<std::string> commands{"inspect", "plan parallel-jaw", "plan three-finger"};
+  std::vector<std::vector<double>> rss(commands.size());
+  std::vector<double> tris;
+  std::printf("%-10s %18s %18s %18s   peak RSS [MiB]\n", "triangles", commands[0].c_str(),
+              commands[1].c_str(), commands[2].c_str());
+  for (long n : sizes) {
+    const g::TriangleMesh mesh = revolved(n);
+    const std::string obj = dir + "/revolved.obj", out = dir + "/grasps.json";
+    g::saveObj(mesh, obj);
+    tris.push_back(static_cast<double>(mesh.triangles.cols()));
+    std::printf("%-10ld", static_cast<long>(mesh.triangles.cols()));
+    for (std::size_t c = 0; c < commands.size(); ++c) {
+      std::vector<std::string> args{exe, c == 0 ? "inspect" : "plan", obj};
+      if (c > 0)
+        args.insert(args.end(), {"--hand", c == 1 ? "parallel-jaw" : "three-finger", "--max-candidates", "50",
+                                 "--robust-samples", "0", "--seed", "1", "--out", out});
+      rss[c].push_back(childPeakRss(args));
+      std::printf(" %18.1f", rss[c].back());
+      std::fflush(stdout);
+    }
+    std::printf("\n");
+  }
+  std::filesystem::remove_all(dir);
+  std::printf("least squares, peak RSS = a + b x triangles:\n");
+  for (std::size_t c = 0; c < commands.size(); ++c) {
+    double mx = 0, my = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = 0; i < tris.size(); ++i) mx += tris[i] / tris.size(), my += rss[c][i] / tris.size();
+    for (std::size_t i = 0; i < tris.size(); ++i)
+      sxx += (tris[i] - mx) * (tris[i] - mx), sxy += (tris[i] - mx) * (rss[c][i] - my);
+    const double b = sxy / sxx;
+    std::printf("  %-18s a = %6.1f MiB, b = %5.0f bytes/triangle\n", commands[c].c_str(), my - b * mx,
+                b * 1024.0 * 1024.0);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "--memory-table") == 0) return memoryTable(argv[0]);
   if (argc >= 2 && std::strcmp(argv[1], "--load-table") == 0)
     return loadTable(argc >= 3 ? std::max(1, std::atoi(argv[2])) : 11);
   benchmark::Initialize(&argc, argv);

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "geometry_test_util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -31,15 +33,23 @@ Eigen::Isometry3d randomRotation(std::mt19937_64& rng) {
   return X;
 }
 
-class ProximityBV : public ::testing::TestWithParam<g::BvType> {};
+// 0..2: FCL's BVH of that BvType (the reference tree); 3: the library's own AABB tree.
+class ProximityBV : public ::testing::TestWithParam<int> {};
+
+g::ProximityOptions treeOptions(int param) {
+  g::ProximityOptions options;
+  if (param == 3) return options;
+  options.object_tree = g::ObjectTree::Fcl;
+  options.collision_bv = static_cast<g::BvType>(param);
+  options.distance_bv = options.collision_bv == g::BvType::OBB ? g::BvType::OBBRSS : options.collision_bv;
+  return options;
+}
 
 }  // namespace
 
 // Unit cube object, sphere of radius 0.1 moved along +x: distance = x - 0.5 - 0.1.
 TEST_P(ProximityBV, SphereVsCubeDistance) {
-  g::ProximityOptions options;
-  options.collision_bv = GetParam();
-  options.distance_bv = GetParam() == g::BvType::OBB ? g::BvType::OBBRSS : GetParam();
+  const g::ProximityOptions options = treeOptions(GetParam());
   const g::ObjectProximity object(g::makeBox({1, 1, 1}), options);
   const g::Shape sphere = g::Shape::sphere(0.1);
   for (double x : {0.65, 0.8, 1.5, 3.0}) {
@@ -59,8 +69,7 @@ TEST_P(ProximityBV, SphereVsCubeDistance) {
 }
 
 TEST_P(ProximityBV, CollisionAndPenetration) {
-  g::ProximityOptions options;
-  options.collision_bv = GetParam();
+  const g::ProximityOptions options = treeOptions(GetParam());
   const g::ObjectProximity object(g::makeBox({1, 1, 1}), options);
   const g::Shape sphere = g::Shape::sphere(0.1);
   const Eigen::Isometry3d X = at({0.55, 0, 0});  // 5 cm deep into the x+ face
@@ -78,8 +87,87 @@ TEST_P(ProximityBV, CollisionAndPenetration) {
   EXPECT_EQ(none.contacts, 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllBV, ProximityBV,
-                         ::testing::Values(g::BvType::OBBRSS, g::BvType::RSS, g::BvType::OBB));
+INSTANTIATE_TEST_SUITE_P(AllTrees, ProximityBV, ::testing::Values(0, 1, 2, 3));
+
+// The own AABB tree (default) against FCL's BVHs (the reference) on a real scan and the bundled
+// mug, every primitive shape type at random poses near the surface: the same collision answer,
+// the same set of contact triangles and depth, the same distance (both run FCL's narrow phase
+// per triangle, so they agree to rounding), nearest points that realise it.
+TEST(Proximity, OwnTreeMatchesFclReference) {
+  std::vector<g::TriangleMesh> meshes{g::makeMug()};
+  const std::string shared = graspsynth::test::sharedMeshesDir();
+  if (!shared.empty())
+    meshes.push_back(g::loadMesh(shared + "/ycb-like/006_mustard_bottle/textured_simple_reoriented.obj"));
+  // Convex shapes: FCL 0.7's BVH traversal misses contact triangles of a convex shape (seen
+  // here: 8 of 25 found for a box-shaped hull, collisions missed), so they are checked against
+  // the same box as a box primitive on the own tree instead, centred and off-centre in their frame.
+  auto boxCorners = [](double z_offset) {
+    Eigen::Matrix3Xd corners(3, 8);
+    for (int k = 0; k < 8; ++k)
+      corners.col(k) = Eigen::Vector3d(k & 1 ? 0.01 : -0.01, k & 2 ? 0.006 : -0.006,
+                                       (k & 4 ? 0.0225 : -0.0225) + z_offset);
+    return corners;
+  };
+  const std::vector<g::Shape> shapes{g::Shape::box({0.02, 0.012, 0.05}), g::Shape::sphere(0.008),
+                                     g::Shape::capsule(0.007, 0.03), g::Shape::cylinder(0.009, 0.04)};
+  const g::Shape box = g::Shape::box({0.02, 0.012, 0.045});
+  const std::vector<std::pair<g::Shape, double>> hulls{{g::Shape::convex(boxCorners(0.0)), 0.0},
+                                                       {g::Shape::convex(boxCorners(0.004)), 0.004}};
+  g::ProximityOptions reference_options;
+  reference_options.object_tree = g::ObjectTree::Fcl;
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> offset(-0.01, 0.03);
+  int colliding = 0, separated = 0;
+  std::vector<double> hull_errors;  // |distance(hull) - distance(box)|: FCL's GJK error
+  for (const g::TriangleMesh& mesh : meshes) {
+    const g::ObjectProximity own(mesh), reference(mesh, reference_options);
+    g::SamplingOptions so;
+    so.count = 200;
+    so.seed = 23;
+    const g::SurfaceSamples samples = g::sampleSurface(mesh, so);
+    for (int i = 0; i < samples.points.cols(); ++i)
+      for (std::size_t k = 0; k < shapes.size(); ++k) {
+        Eigen::Isometry3d X = randomRotation(rng);
+        X.translation() = samples.points.col(i) + offset(rng) * samples.normals.col(i);
+        if (k == 0)
+          for (const auto& [hull, z] : hulls) {
+            const Eigen::Isometry3d X_box = X * Eigen::Translation3d(0, 0, z);
+            ASSERT_EQ(own.collides(hull, X), own.collides(box, X_box)) << i;
+            const g::PenetrationResult a = own.penetration(hull, X, 100000);
+            const g::PenetrationResult b = own.penetration(box, X_box, 100000);
+            ASSERT_EQ(a.contacts, b.contacts) << i;
+            EXPECT_NEAR(a.depth, b.depth, 1e-9) << i;
+            const g::DistanceResult da = own.distance(hull, X), db = own.distance(box, X_box);
+            ASSERT_EQ(da.colliding, db.colliding) << i;
+            if (!da.colliding) hull_errors.push_back(std::abs(da.distance - db.distance));
+          }
+        const bool hit = own.collides(shapes[k], X);
+        ASSERT_EQ(hit, reference.collides(shapes[k], X)) << i << " " << shapes[k].typeName();
+        const g::PenetrationResult a = own.penetration(shapes[k], X, 100000);
+        const g::PenetrationResult b = reference.penetration(shapes[k], X, 100000);
+        ASSERT_EQ(a.colliding, hit);
+        ASSERT_EQ(a.contacts, b.contacts) << i << " " << shapes[k].typeName();
+        EXPECT_NEAR(a.depth, b.depth, 1e-12) << i << " " << shapes[k].typeName();
+        const g::DistanceResult da = own.distance(shapes[k], X), db = reference.distance(shapes[k], X);
+        ASSERT_EQ(da.colliding, db.colliding);
+        if (da.colliding) {
+          ++colliding;
+          continue;
+        }
+        ++separated;
+        EXPECT_NEAR(da.distance, db.distance, 1e-12) << i << " " << shapes[k].typeName();
+        EXPECT_NEAR((da.p_object_on_object - da.p_object_on_shape).norm(), da.distance, 1e-6)
+            << i << " " << shapes[k].typeName();
+      }
+  }
+  EXPECT_GT(colliding, 150);
+  EXPECT_GT(separated, 150);
+  ASSERT_GT(hull_errors.size(), 100u);
+  std::sort(hull_errors.begin(), hull_errors.end());
+  // Measured over 208 separated poses: 90 % agree to 1e-17, the worst by 8e-5 m (FCL's GJK).
+  EXPECT_LE(hull_errors[hull_errors.size() * 9 / 10], 1e-9);
+  EXPECT_LE(hull_errors.back(), 2e-4);
+}
 
 // Box, capsule, cylinder, convex and mesh hand links at known distances from a unit cube.
 TEST(Proximity, ShapeTypesClosedForm) {

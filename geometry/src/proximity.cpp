@@ -1,5 +1,9 @@
-// Proximity queries: FCL 0.7 (+ libccd) for collide/distance/penetration, the library's own
-// AABB tree (triangle_bvh) for rays. The only file that includes FCL.
+// Proximity queries. The object's triangles live in the library's own AABB tree (triangle_bvh):
+// rays, box sweeps, and collide/distance/penetration of primitive and convex shapes, whose
+// per-triangle tests are FCL 0.7's narrow phase (libccd for intersection, FCL's GJK for
+// distance), the same calls FCL's own BVH traversal makes. FCL's BVHs of the object are built
+// only for mesh-shaped hand links (mesh-mesh) or when ProximityOptions::object_tree asks for the
+// FCL reference. The only file that includes FCL.
 #include "graspsynth/geometry/proximity.hpp"
 
 #include "graspsynth/geometry/mass_properties.hpp"
@@ -17,6 +21,8 @@
 #include <fcl/math/bv/OBBRSS.h>
 #include <fcl/math/bv/RSS.h>
 #include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/detail/gjk_solver_indep.h>
+#include <fcl/narrowphase/detail/gjk_solver_libccd.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
@@ -241,16 +247,82 @@ double support(const Shape& shape, const Eigen::Isometry3d& X, const Eigen::Vect
 // ---------------------------------------------------------------------------------------------
 // ObjectProximity
 
+namespace {
+
+Eigen::Vector3d vertex(const TriangleMesh& mesh, int triangle, int k) {
+  return mesh.vertices.col(mesh.triangles(k, triangle));
+}
+
+// Calls f with the shape's concrete FCL primitive (every type but Mesh).
+template <class F>
+bool withFclShape(const Shape::Impl& si, F&& f) {
+  switch (si.type) {
+    case Shape::Type::Box: return f(static_cast<const fcl::Boxd&>(*si.primitive));
+    case Shape::Type::Sphere: return f(static_cast<const fcl::Sphered&>(*si.primitive));
+    case Shape::Type::Capsule: return f(static_cast<const fcl::Capsuled&>(*si.primitive));
+    case Shape::Type::Cylinder: return f(static_cast<const fcl::Cylinderd&>(*si.primitive));
+    case Shape::Type::Convex: return f(static_cast<const fcl::Convexd&>(*si.primitive));
+    case Shape::Type::Mesh: break;
+  }
+  throw std::logic_error("withFclShape: mesh shapes go through FCL's BVH");
+}
+
+// A shape placed in the object frame, for separating-axis tests against the tree's boxes and
+// triangles: its extent [lo_i, hi_i] along six unit axes (the object frame's and the shape's
+// own). The largest gap along them is a lower bound of the Euclidean distance (> 0: disjoint).
+struct PlacedShape {
+  Eigen::Matrix<double, 6, 3> axes;
+  Eigen::Matrix<double, 6, 1> lo, hi;
+
+  PlacedShape(const Shape::Impl& si, const Eigen::Isometry3d& X) {
+    const Eigen::Matrix3d R = X.linear();
+    axes.topRows<3>().setIdentity();
+    axes.bottomRows<3>() = R.transpose();
+    for (int i = 0; i < 6; ++i) {
+      const Eigen::Vector3d d = axes.row(i).transpose();
+      const Eigen::Vector3d d_shape = R.transpose() * d;
+      const double c = d.dot(X.translation());
+      hi[i] = c + si.support(d_shape);
+      lo[i] = c - si.support(-d_shape);
+    }
+  }
+  double boxGap(const Eigen::Vector3d& box_lo, const Eigen::Vector3d& box_hi) const {
+    const Eigen::Vector3d centre = 0.5 * (box_lo + box_hi), half = 0.5 * (box_hi - box_lo);
+    const Eigen::Matrix<double, 6, 1> c = axes * centre, r = axes.cwiseAbs() * half;
+    return ((c - r) - hi).cwiseMax(lo - (c + r)).maxCoeff();
+  }
+  double triangleGap(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                     const Eigen::Vector3d& e2) const {
+    const Eigen::Matrix<double, 6, 1> p0 = axes * v0, p1 = p0 + axes * e1, p2 = p0 + axes * e2;
+    const Eigen::Matrix<double, 6, 1> tmin = p0.cwiseMin(p1).cwiseMin(p2);
+    const Eigen::Matrix<double, 6, 1> tmax = p0.cwiseMax(p1).cwiseMax(p2);
+    return (tmin - hi).cwiseMax(lo - tmax).maxCoeff();
+  }
+};
+
+}  // namespace
+
+
 struct ObjectProximity::Impl {
   TriangleMesh mesh;
   ProximityOptions options;
-  BvhSet models;  // the collision BVH; the distance BVH is built on the first distance query
-  mutable std::once_flag distance_built;
+  mutable BvhSet models;  // FCL's BVHs of the object, each built on first use
+  mutable std::once_flag built[3];
   internal::TriangleBvh rays;
 
   Impl(const TriangleMesh& m, const ProximityOptions& o) : mesh(m), options(o), rays(m) {}
-  void build(BvType bv);
-  const fcl::CollisionGeometryd* distanceModel() const;
+  const fcl::CollisionGeometryd* fclModel(BvType bv) const;
+  // FCL's BVH answers this shape's queries (mesh shapes, or the FCL reference asked for).
+  bool useFcl(const Shape& shape) const {
+    return options.object_tree == ObjectTree::Fcl || shape.type() == Shape::Type::Mesh;
+  }
+  // Contact triangles (index, contact point) of the shape at X, at most max_contacts.
+  std::vector<std::pair<int, Eigen::Vector3d>> contacts(const Shape& shape,
+                                                        const Eigen::Isometry3d& X,
+                                                        std::size_t max_contacts) const;
+  // Unsigned distance (FCL's conventions: -1 or 0 when touching within GJK's tolerance, the
+  // nearest points then unset), the object triangle, the nearest points as FCL returns them.
+  fcl::DistanceResultd rawDistance(const Shape& shape, const Eigen::Isometry3d& X) const;
 };
 
 ObjectProximity::ObjectProximity(const TriangleMesh& mesh, const ProximityOptions& options) {
@@ -259,26 +331,17 @@ ObjectProximity::ObjectProximity(const TriangleMesh& mesh, const ProximityOption
     throw std::invalid_argument("distance_bv: OBB does not support distance queries in FCL; "
                                 "use OBBRSS or RSS");
   impl_ = std::make_unique<Impl>(mesh, options);
-  impl_->build(options.collision_bv);
 }
 
-void ObjectProximity::Impl::build(BvType bv) {
-  switch (bv) {
-    case BvType::OBBRSS:
-      if (!models.obbrss) models.obbrss = buildModel<fcl::OBBRSSd>(mesh);
-      break;
-    case BvType::RSS:
-      if (!models.rss) models.rss = buildModel<fcl::RSSd>(mesh);
-      break;
-    case BvType::OBB:
-      if (!models.obb) models.obb = buildModel<fcl::OBBd>(mesh);
-      break;
-  }
-}
-
-const fcl::CollisionGeometryd* ObjectProximity::Impl::distanceModel() const {
-  std::call_once(distance_built, [this] { const_cast<Impl*>(this)->build(options.distance_bv); });
-  return models.get(options.distance_bv);
+const fcl::CollisionGeometryd* ObjectProximity::Impl::fclModel(BvType bv) const {
+  std::call_once(built[static_cast<int>(bv)], [&] {
+    switch (bv) {
+      case BvType::OBBRSS: models.obbrss = buildModel<fcl::OBBRSSd>(mesh); break;
+      case BvType::RSS: models.rss = buildModel<fcl::RSSd>(mesh); break;
+      case BvType::OBB: models.obb = buildModel<fcl::OBBd>(mesh); break;
+    }
+  });
+  return models.get(bv);
 }
 
 ObjectProximity::~ObjectProximity() = default;
@@ -300,12 +363,67 @@ Eigen::Vector3d ObjectProximity::meanNormalNear(const Eigen::Vector3d& p, double
 }
 
 bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_object_shape) const {
-  const BvType bv = impl_->options.collision_bv;
-  fcl::CollisionRequestd request;
-  fcl::CollisionResultd result;
-  fcl::collide(impl_->models.get(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
-               X_object_shape, request, result);
-  return result.isCollision();
+  if (impl_->useFcl(shape)) {
+    const BvType bv = impl_->options.collision_bv;
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    fcl::collide(impl_->fclModel(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
+                 X_object_shape, request, result);
+    return result.isCollision();
+  }
+  const Shape::Impl& si = shape.impl();
+  const PlacedShape placed(si, X_object_shape);
+  const fcl::detail::GJKSolver_libccd<double> solver;
+  bool hit = false;
+  impl_->rays.overlapping(
+      [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return placed.boxGap(lo, hi) <= 0; },
+      [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+        if (placed.triangleGap(v0, e1, e2) > 0) return false;
+        hit = withFclShape(si, [&](const auto& fs) {
+          return solver.shapeTriangleIntersect(fs, X_object_shape, vertex(impl_->mesh, t, 0),
+                                               vertex(impl_->mesh, t, 1), vertex(impl_->mesh, t, 2),
+                                               fcl::Transform3d::Identity(), nullptr, nullptr,
+                                               nullptr);
+        });
+        return hit;
+      });
+  return hit;
+}
+
+std::vector<std::pair<int, Eigen::Vector3d>> ObjectProximity::Impl::contacts(
+    const Shape& shape, const Eigen::Isometry3d& X, std::size_t max_contacts) const {
+  std::vector<std::pair<int, Eigen::Vector3d>> out;
+  if (useFcl(shape)) {
+    const BvType bv = options.collision_bv;
+    fcl::CollisionRequestd request(max_contacts, true);
+    fcl::CollisionResultd result;
+    fcl::collide(fclModel(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv), X,
+                 request, result);
+    for (std::size_t i = 0; i < result.numContacts(); ++i) {
+      const fcl::Contactd& c = result.getContact(i);
+      if (c.b1 >= 0 && c.b1 < mesh.triangles.cols()) out.emplace_back(c.b1, c.pos);
+    }
+    return out;
+  }
+  const Shape::Impl& si = shape.impl();
+  const PlacedShape placed(si, X);
+  const fcl::detail::GJKSolver_libccd<double> solver;
+  rays.overlapping(
+      [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return placed.boxGap(lo, hi) <= 0; },
+      [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+        if (placed.triangleGap(v0, e1, e2) > 0) return false;
+        Eigen::Vector3d p;
+        double depth;
+        Eigen::Vector3d normal;
+        if (withFclShape(si, [&](const auto& fs) {
+              return solver.shapeTriangleIntersect(fs, X, vertex(mesh, t, 0), vertex(mesh, t, 1),
+                                                   vertex(mesh, t, 2), fcl::Transform3d::Identity(),
+                                                   &p, &depth, &normal);
+            }))
+          out.emplace_back(t, p);
+        return out.size() >= max_contacts;
+      });
+  return out;
 }
 
 // FCL 0.7 finds the contact triangles but reports penetration depth 0 for mesh-vs-shape pairs.
@@ -316,22 +434,17 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
 PenetrationResult ObjectProximity::penetration(const Shape& shape,
                                                const Eigen::Isometry3d& X_object_shape,
                                                int max_contacts) const {
-  const BvType bv = impl_->options.collision_bv;
-  fcl::CollisionRequestd request(static_cast<std::size_t>(std::max(1, max_contacts)), true);
-  fcl::CollisionResultd result;
-  fcl::collide(impl_->models.get(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
-               X_object_shape, request, result);
+  const auto contacts =
+      impl_->contacts(shape, X_object_shape, static_cast<std::size_t>(std::max(1, max_contacts)));
   PenetrationResult out;
-  out.colliding = result.isCollision();
-  out.contacts = static_cast<int>(result.numContacts());
+  out.colliding = !contacts.empty();
+  out.contacts = static_cast<int>(contacts.size());
   const Eigen::Matrix3Xd& normals = impl_->rays.faceNormals();
   const Eigen::Matrix3d R_shape_object = X_object_shape.linear().transpose();
   double best = -std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < result.numContacts(); ++i) {
-    const fcl::Contactd& c = result.getContact(i);
-    if (c.b1 < 0 || c.b1 >= impl_->mesh.triangles.cols()) continue;
-    const Eigen::Vector3d n = normals.col(c.b1);
-    const Eigen::Vector3d a = impl_->mesh.vertices.col(impl_->mesh.triangles(0, c.b1));
+  for (const auto& [t, pos] : contacts) {
+    const Eigen::Vector3d n = normals.col(t);
+    const Eigen::Vector3d a = impl_->mesh.vertices.col(impl_->mesh.triangles(0, t));
     // min over the shape of n . x = n . p_shape - h(-n), in the object frame.
     const double lowest =
         n.dot(X_object_shape.translation()) - shape.impl().support(R_shape_object * -n);
@@ -339,18 +452,66 @@ PenetrationResult ObjectProximity::penetration(const Shape& shape,
     if (depth > best) {
       best = depth;
       out.depth = std::max(0.0, depth);
-      out.p_object_contact = c.pos;
+      out.p_object_contact = pos;
       out.normal_object = n;
-      out.triangle = static_cast<int>(c.b1);
+      out.triangle = t;
     }
   }
   return out;
 }
 
+fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
+                                                        const Eigen::Isometry3d& X) const {
+  fcl::DistanceResultd result;
+  if (useFcl(shape)) {
+    const BvType bv = options.distance_bv;
+    fcl::DistanceRequestd request(true);
+    // FCL's own GJK is ~20 % faster than libccd here; abs_err lets the BVH traversal prune
+    // bounding volumes that cannot improve the distance by more than the tolerance.
+    request.gjk_solver_type = fcl::GST_INDEP;
+    request.abs_err = options.distance_tolerance;
+    fcl::distance(fclModel(bv), fcl::Transform3d::Identity(), shape.impl().geometry(bv), X,
+                  request, result);
+    return result;
+  }
+  // Nearest first on the AABB tree; a box (or triangle) is pruned when its separating-axis
+  // gap to the shape, a lower bound of their distance, cannot improve the best by more than the
+  // tolerance. Per triangle FCL's GJK (the solver and tolerance fcl::distance uses above).
+  const Shape::Impl& si = shape.impl();
+  const PlacedShape placed(si, X);
+  fcl::detail::GJKSolver_indep<double> solver;
+  solver.gjk_tolerance = fcl::DistanceRequestd().distance_tolerance;
+  const double tol = options.distance_tolerance;
+  double best = std::numeric_limits<double>::infinity();
+  rays.nearest(
+      best, 0.0,
+      [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+        return std::max(0.0, placed.boxGap(lo, hi)) + tol;
+      },
+      [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+        if (std::max(0.0, placed.triangleGap(v0, e1, e2)) + tol > best) return;
+        double d = -1;
+        Eigen::Vector3d on_shape, on_triangle;
+        withFclShape(si, [&](const auto& fs) {
+          return solver.shapeTriangleDistance(fs, X, vertex(mesh, t, 0), vertex(mesh, t, 1),
+                                              vertex(mesh, t, 2), fcl::Transform3d::Identity(), &d,
+                                              &on_shape, &on_triangle);
+        });
+        if (d < best) {
+          best = d;
+          result.min_distance = d;
+          result.b1 = t;
+          result.nearest_points[0] = on_triangle;
+          result.nearest_points[1] = on_shape;
+        }
+      });
+  return result;
+}
+
 DistanceResult ObjectProximity::distance(const Shape& shape,
                                          const Eigen::Isometry3d& X_object_shape) const {
   DistanceResult out;
-  // Collision first: FCL's BVH distance is unsigned and slow when the shapes intersect (it
+  // Collision first: the distance traversal is unsigned and slow when the shapes intersect (it
   // cannot prune), while the collision query stops early.
   const PenetrationResult pen = penetration(shape, X_object_shape, 4);
   if (pen.colliding) {
@@ -361,20 +522,13 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
     out.triangle = pen.triangle;
     return out;
   }
-  const BvType bv = impl_->options.distance_bv;
-  fcl::DistanceRequestd request(true);
-  // FCL's own GJK is ~20 % faster than libccd here; abs_err lets the BVH traversal prune
-  // bounding volumes that cannot improve the distance by more than the tolerance.
-  request.gjk_solver_type = fcl::GST_INDEP;
-  request.abs_err = impl_->options.distance_tolerance;
-  fcl::DistanceResultd result;
-  fcl::distance(impl_->distanceModel(), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
-                X_object_shape, request, result);
+  const fcl::DistanceResultd result = impl_->rawDistance(shape, X_object_shape);
   out.distance = std::max(0.0, result.min_distance);
   out.p_object_on_object = result.nearest_points[0];
   if (result.b1 >= 0 && result.b1 < impl_->mesh.triangles.cols()) out.triangle = result.b1;
   // FCL 0.7 returns the shape's nearest point in the shape frame for BVH-vs-primitive pairs and
-  // in the object frame for BVH-vs-BVH: take whichever is consistent with the distance.
+  // in the object frame for BVH-vs-BVH (and for spheres): take whichever is consistent with the
+  // distance.
   auto shapePoint = [](const fcl::DistanceResultd& r, const Eigen::Isometry3d& X) {
     const Eigen::Vector3d local = X * r.nearest_points[1], world = r.nearest_points[1];
     const double d = std::max(0.0, r.min_distance);
@@ -384,17 +538,15 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
                : world;
   };
   out.p_object_on_shape = shapePoint(result, X_object_shape);
-  // Touching within FCL's GJK tolerance (distance reported 0, no penetration): FCL 0.7 leaves
-  // the nearest points unset. Measure again 10 um off the touched triangle (clear of that
+  // Touching within FCL's GJK tolerance (distance reported 0 or -1, no penetration): FCL 0.7
+  // leaves the nearest points unset. Measure again 10 um off the touched triangle (clear of that
   // tolerance) and move the shape's point back.
   if (!(result.min_distance > 0.0) && out.triangle >= 0) {
     constexpr double kLift = 1e-5;
     const Eigen::Vector3d n = impl_->rays.faceNormals().col(out.triangle);
     Eigen::Isometry3d lifted = X_object_shape;
     lifted.translation() += kLift * n;
-    fcl::DistanceResultd again;
-    fcl::distance(impl_->distanceModel(), fcl::Transform3d::Identity(), shape.impl().geometry(bv),
-                  lifted, request, again);
+    const fcl::DistanceResultd again = impl_->rawDistance(shape, lifted);
     out.p_object_on_object = again.nearest_points[0];
     out.p_object_on_shape = shapePoint(again, lifted) - kLift * n;
   }

@@ -8,6 +8,9 @@ namespace graspsynth::geometry::internal {
 
 namespace {
 constexpr int kLeafSize = 4;
+
+// Nodes the median split makes for n triangles (the exact reserve: no reallocation).
+std::size_t nodeCount(int n) { return n <= kLeafSize ? 1 : 1 + nodeCount(n / 2) + nodeCount(n - n / 2); }
 }
 
 TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
@@ -25,31 +28,31 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
     centroids[static_cast<std::size_t>(t)] = (a + b + c) / 3.0;
     order_[static_cast<std::size_t>(t)] = t;
   }
-  tris_.resize(static_cast<std::size_t>(nt));
   if (nt == 0) return;
-  // Boxes need the vertices: keep them in the Tri records first (slot == triangle for now).
-  for (int t = 0; t < nt; ++t) {
+  nodes_.reserve(nodeCount(nt));
+  build(0, nt, mesh, centroids);
+  centroids = {};
+  // Triangle records in leaf slot order (filled after the build: one copy, no reordering pass).
+  tris_.resize(static_cast<std::size_t>(nt));
+  for (std::size_t s = 0; s < order_.size(); ++s) {
+    const int t = order_[s];
     const Eigen::Vector3d a = mesh.vertices.col(mesh.triangles(0, t));
-    tris_[static_cast<std::size_t>(t)] = Tri{a, mesh.vertices.col(mesh.triangles(1, t)) - a,
-                                             mesh.vertices.col(mesh.triangles(2, t)) - a};
+    tris_[s] = Tri{a, mesh.vertices.col(mesh.triangles(1, t)) - a,
+                   mesh.vertices.col(mesh.triangles(2, t)) - a};
   }
-  nodes_.reserve(static_cast<std::size_t>(2 * nt / kLeafSize + 2));
-  build(0, nt, centroids);
-  std::vector<Tri> sorted(tris_.size());
-  for (std::size_t s = 0; s < order_.size(); ++s) sorted[s] = tris_[static_cast<std::size_t>(order_[s])];
-  tris_ = std::move(sorted);
 }
 
 // Median split on the longest axis of the centroid bounds (depth stays ~log2(n / leaf)).
-int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroids) {
+int TriangleBvh::build(int begin, int end, const TriangleMesh& mesh,
+                       std::vector<Eigen::Vector3d>& centroids) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.push_back(Node{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0, 0});
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo, clo = lo, chi = -lo;
   for (int s = begin; s < end; ++s) {
-    const Tri& tri = tris_[static_cast<std::size_t>(order_[static_cast<std::size_t>(s)])];
-    for (const Eigen::Vector3d& p : {tri.v0, Eigen::Vector3d(tri.v0 + tri.e1),
-                                     Eigen::Vector3d(tri.v0 + tri.e2)}) {
+    const int t = order_[static_cast<std::size_t>(s)];
+    for (int k = 0; k < 3; ++k) {
+      const auto p = mesh.vertices.col(mesh.triangles(k, t));
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
@@ -72,8 +75,8 @@ int TriangleBvh::build(int begin, int end, std::vector<Eigen::Vector3d>& centroi
                      return centroids[static_cast<std::size_t>(a)][axis] <
                             centroids[static_cast<std::size_t>(b)][axis];
                    });
-  build(begin, mid, centroids);
-  const int right = build(mid, end, centroids);
+  build(begin, mid, mesh, centroids);
+  const int right = build(mid, end, mesh, centroids);
   nodes_[static_cast<std::size_t>(index)].left_or_start = right;
   nodes_[static_cast<std::size_t>(index)].count = 0;
   return index;

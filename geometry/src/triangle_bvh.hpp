@@ -52,6 +52,29 @@ class TriangleBvh {
   void all(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
            Visit&& visit) const;
 
+  /// Depth-first visit of the triangles in every leaf whose box passes `keep(lo, hi)`:
+  /// leaf(triangle, v0, e1, e2) returns true to stop the search.
+  template <class Keep, class Leaf>
+  void overlapping(Keep&& keep, Leaf&& leaf) const;
+
+  /// Nearest-first search: boxes with bound(lo, hi) > best are pruned; leaf(triangle, v0, e1,
+  /// e2) may lower best; stops once best <= floor.
+  template <class Bound, class Leaf>
+  void nearest(double& best, double floor, Bound&& bound, Leaf&& leaf) const {
+    nearestFirst(
+        best, floor, [&](const Node& n) { return bound(n.lo, n.hi); },
+        [&](int s) {
+          const Tri& tri = tris_[static_cast<std::size_t>(s)];
+          leaf(order_[static_cast<std::size_t>(s)], tri.v0, tri.e1, tri.e2);
+        });
+  }
+
+  /// Bytes held by the tree (nodes, triangle records, normals, order).
+  std::size_t memoryBytes() const {
+    return nodes_.capacity() * sizeof(Node) + tris_.capacity() * sizeof(Tri) +
+           order_.capacity() * sizeof(int) + static_cast<std::size_t>(normals_.size()) * sizeof(double);
+  }
+
   const Eigen::Matrix3Xd& faceNormals() const { return normals_; }
 
   /// Moeller-Trumbore: the closed triangle (v0, v0 + e1, v0 + e2) is crossed by
@@ -70,7 +93,7 @@ class TriangleBvh {
     Eigen::Vector3d v0, e1, e2;
   };
 
-  int build(int begin, int end, std::vector<Eigen::Vector3d>& centroids);
+  int build(int begin, int end, const TriangleMesh& mesh, std::vector<Eigen::Vector3d>& centroids);
   /// Depth-first search, nearer child first, of the nodes whose lower bound does not exceed
   /// `best`: bound(node) gives that bound (+inf: nothing in the node counts), leaf(slot) tests
   /// one triangle slot and may lower `best`. Stops once best <= floor.
@@ -129,6 +152,28 @@ void TriangleBvh::near(const Eigen::Vector3d& p, double radius, Visit&& visit) c
         if ((closestOnTriangle(p, tri.v0, tri.v0 + tri.e1, tri.v0 + tri.e2) - p).squaredNorm() <= bound2)
           visit(order_[static_cast<std::size_t>(s)]);
       });
+}
+
+template <class Keep, class Leaf>
+void TriangleBvh::overlapping(Keep&& keep, Leaf&& leaf) const {
+  if (nodes_.empty()) return;
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& node = nodes_[static_cast<std::size_t>(stack[--top])];
+    if (!keep(node.lo, node.hi)) continue;
+    if (node.count > 0) {
+      for (int s = node.left_or_start; s < node.left_or_start + node.count; ++s) {
+        const Tri& tri = tris_[static_cast<std::size_t>(s)];
+        if (leaf(order_[static_cast<std::size_t>(s)], tri.v0, tri.e1, tri.e2)) return;
+      }
+    } else {
+      const int self = static_cast<int>(&node - nodes_.data());
+      stack[top++] = node.left_or_start;
+      stack[top++] = self + 1;
+    }
+  }
 }
 
 template <class Bound, class Leaf>

@@ -82,6 +82,7 @@ GraspSearch::GraspSearch(const Hand& hand, const geometry::TriangleMesh& mesh, c
       options_(options),
       t0_(std::chrono::steady_clock::now()),
       mass_(geometry::computeMassProperties(mesh)),
+      evaluator_options_(evaluatorOptionsFor(mesh, options)),
       object_(mesh) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   result_.center_of_mass = mass_.center_of_mass;
@@ -96,7 +97,7 @@ GraspSearch::GraspSearch(const Hand& hand, const geometry::TriangleMesh& mesh, c
                               "free only once the object has left them");
   }
   evaluator_.emplace(hand, object_, mass_.center_of_mass, mass_.max_radius,
-                     evaluatorOptionsFor(mesh, options), obstacles_ ? &*obstacles_ : nullptr);
+                     evaluator_options_, obstacles_ ? &*obstacles_ : nullptr);
   result_.wrench_options = evaluator_->wrenchOptions();
   result_.support_plane = evaluator_->options().support_plane;
   result_.grip_force = options.evaluator.grip_force > 0 ? options.evaluator.grip_force : hand.config().grip_force;

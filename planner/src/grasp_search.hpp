@@ -93,6 +93,8 @@ class GraspSearch {
   const std::chrono::steady_clock::time_point t0_;
   PlanResult result_;
   geometry::MassProperties mass_;
+  EvaluatorOptions evaluator_options_;  // before object_: the topology pass then runs before
+                                        // the object's tree exists (peak memory)
   geometry::ObjectProximity object_;
   std::optional<geometry::ObjectProximity> obstacles_;  ///< all scene meshes, one BVH
   std::optional<geometry::Shape> scene_shape_;          ///< the same as a shape (object vs scene)

@@ -68,9 +68,17 @@ double support(const Shape& shape, const Eigen::Isometry3d& X_frame_shape, const
 /// Bounding-volume type of the object's FCL BVH (see README for the measurements).
 enum class BvType { OBBRSS, RSS, OBB };
 
+/// Which tree answers collide/distance/penetration for primitive and convex shapes.
+/// Own: the library's AABB tree over the triangles (~150 bytes per triangle, also used for rays
+/// and box sweeps) with FCL's per-triangle narrow phase; Fcl: FCL's BVHModel of collision_bv /
+/// distance_bv (the reference; ~300 bytes per triangle per tree). Mesh shapes always use FCL's
+/// BVHs (built on their first query).
+enum class ObjectTree { Own, Fcl };
+
 /// Defaults are the fastest measured on the shared YCB meshes (benchmarks/bench_geometry.cpp):
-/// OBB for collision (about 2x faster than OBBRSS/RSS), RSS for distance (on par with OBBRSS).
+/// for FCL's trees, OBB for collision (about 2x faster than OBBRSS/RSS), RSS for distance (on par with OBBRSS).
 struct ProximityOptions {
+  ObjectTree object_tree = ObjectTree::Own;
   BvType collision_bv = BvType::OBB;  ///< BVH used for collide/penetration
   BvType distance_bv = BvType::RSS;   ///< BVH used for distance (OBB not allowed: no distance)
   /// Absolute error allowed in distance() for separated shapes, m (FCL abs_err: the BVH
@@ -130,9 +138,8 @@ struct RayHit {
 /// One rigid object for proximity queries. Build once, query many times.
 class ObjectProximity {
  public:
-  /// Builds the collision BVH and the ray tree (the distance BVH, when of another type, on the
-  /// first distance() call: parallel jaws sweeping boxes never need it). Throws std::invalid_argument for a mesh without triangles or with
-  /// non-finite vertices.
+  /// Builds the library's AABB tree (FCL's BVHs, when used, on their first query). Throws
+  /// std::invalid_argument for a mesh without triangles or with non-finite vertices.
   explicit ObjectProximity(const TriangleMesh& mesh, const ProximityOptions& options = {});
   ~ObjectProximity();
   ObjectProximity(ObjectProximity&&) noexcept;
