@@ -25,7 +25,7 @@ except ImportError as e:  # the packages are in scripts/setup.sh
     sys.exit(77)
 
 binary, source = sys.argv[1], sys.argv[2]
-config_path = os.path.join(source, "examples/hands/franka_hand.json")
+config_path = os.path.join(source, "tests/hands/franka_hand.json")
 config = json.load(open(config_path))
 urdf_path = os.path.normpath(os.path.join(os.path.dirname(config_path), config["urdf"]))
 if not os.path.exists(urdf_path):

@@ -26,7 +26,7 @@ using nlohmann::json;
 namespace {
 
 const std::string kSource = GRASPSYNTH_SOURCE_DIR;
-const std::string kFranka = kSource + "/examples/hands/franka_hand.json";
+const std::string kFranka = kSource + "/tests/hands/franka_hand.json";
 const std::string kMug = kSource + "/meshes/mug.obj";
 
 bool haveShared() {
@@ -62,16 +62,132 @@ struct Scratch {
 TEST(Export, FrankaRootPoseAndMimicJointClosedForm) {
   if (!haveShared()) GTEST_SKIP() << "../shared/hands not found";
   const g::planner::Hand hand = g::planner::loadHand(kFranka);
-  const Eigen::Isometry3d X_tcp_root = ex::tcpToRoot(hand);
+  const Eigen::Isometry3d X_tcp_root = hand.rootPose();
+  EXPECT_EQ(hand.rootLink(), "panda_hand");
   EXPECT_TRUE(X_tcp_root.linear().isApprox(Eigen::Matrix3d::Identity(), 1e-15));
   EXPECT_NEAR((X_tcp_root.translation() - Eigen::Vector3d(0, 0, -0.1025)).norm(), 0.0, 1e-15);
-  const auto state = ex::jointState(hand, {{"panda_finger_joint1", 0.0123}});
+  const auto state = hand.jointState(Eigen::VectorXd::Constant(1, 0.0123));
   ASSERT_EQ(state.size(), 2u);
   EXPECT_EQ(state[0].first, "panda_finger_joint1");
   EXPECT_EQ(state[1].first, "panda_finger_joint2");
   EXPECT_DOUBLE_EQ(state[0].second, 0.0123);
   EXPECT_DOUBLE_EQ(state[1].second, 0.0123);
-  EXPECT_THROW(ex::jointState(hand, {{"panda_finger_joint2", 0.01}}), std::invalid_argument);
+  EXPECT_TRUE(fs::path(hand.config().urdf_path).is_absolute());
+  EXPECT_TRUE(fs::equivalent(hand.config().urdf_path,
+                             kSource + "/../shared/hands/franka_panda_hand/franka_description/robots/franka_panda_gripper.urdf"));
+}
+
+// The three-finger hand's distal joints follow the URDF rule 0.7 q + 0.2 of their proximal one.
+TEST(Export, ThreeFingerMimicRuleClosedForm) {
+  const g::planner::Hand hand = g::planner::loadHand("three-finger");
+  Eigen::VectorXd q(hand.dof());
+  for (int i = 0; i < hand.dof(); ++i) q(i) = 0.1 + 0.3 * i;
+  const auto state = hand.jointState(q);
+  ASSERT_EQ(state.size(), 2u * static_cast<std::size_t>(hand.dof()));
+  for (int i = 0; i < hand.dof(); ++i) {
+    const std::string f = "f" + std::to_string(i + 1);  // fingers f1, f2, f3
+    int found = 0;
+    for (const auto& [name, value] : state) {
+      if (name == f + "_joint1") {
+        ++found;
+        EXPECT_DOUBLE_EQ(value, q(i));
+      }
+      if (name == f + "_joint2") {
+        ++found;
+        EXPECT_NEAR(value, 0.7 * q(i) + 0.2, 1e-15);
+      }
+    }
+    EXPECT_EQ(found, 2) << f;
+  }
+  EXPECT_TRUE(hand.config().urdf_path.empty());
+}
+
+// Every grasp of a plan carries X_object_root with X_object_root * X_root_tcp = X_object_tcp
+// (X_root_tcp from the URDF's numbers for the Franka hand, from forward kinematics of the root for
+// the built-in), and joint states that hold every moving joint with the URDF's mimic rules; the
+// file read back keeps them, an older file without them still reads and exports the same.
+TEST(GraspsFileHandState, RootPoseAndJointStatesOfEveryGrasp) {
+  struct Case {
+    std::string hand, mesh;
+  };
+  std::vector<Case> cases = {{"parallel-jaw", kSource + "/meshes/box.obj"}};
+  if (haveShared()) cases.push_back({kFranka, kMug});
+  for (const Case& c : cases) {
+    const g::planner::Hand hand = g::planner::loadHand(c.hand);
+    const g::io::GraspsFile planned_file = planned(hand, c.mesh, 400);
+    ASSERT_FALSE(planned_file.grasps.empty()) << c.hand;
+    const std::string text = g::io::toJson(planned_file);
+    const g::io::GraspsFile file = g::io::readGraspsFile(text, "planned");
+    Eigen::Isometry3d X_root_tcp = hand.linkPoses(hand.closedJoints())[0].inverse();
+    if (c.hand == kFranka) {
+      X_root_tcp = Eigen::Isometry3d::Identity();
+      X_root_tcp.translation() = Eigen::Vector3d(0, 0, 0.1025);
+      EXPECT_EQ(*file.hand.urdf, hand.config().urdf_path);
+    } else {
+      EXPECT_FALSE(file.hand.urdf.has_value());
+    }
+    EXPECT_EQ(file.hand.root_link, hand.links()[0].name);
+    ASSERT_TRUE(file.hand.X_tcp_root.has_value());
+    EXPECT_LE((file.hand.X_tcp_root->matrix() * X_root_tcp.matrix() - Eigen::Matrix4d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+    for (const g::io::GraspRecord& r : file.grasps) {
+      ASSERT_TRUE(r.X_object_root.has_value());
+      EXPECT_LE(((*r.X_object_root * X_root_tcp).matrix() - r.X_object_tcp.matrix()).cwiseAbs().maxCoeff(), 1e-9) << r.rank;
+      for (const auto* state : {&r.grasp_joint_state, &r.pregrasp_joint_state}) {
+        const auto& actuated = state == &r.grasp_joint_state ? r.grasp_joints : r.pregrasp_joints;
+        std::size_t moving = 0;
+        for (const g::planner::HandJoint& j : hand.joints()) {
+          if (j.type == g::planner::HandJoint::Type::Fixed) continue;
+          ASSERT_LT(moving, state->size());
+          EXPECT_EQ((*state)[moving].first, j.name);
+          const double value = (*state)[moving].second;
+          ++moving;
+          if (j.mimic_of >= 0) {
+            double of = NAN;
+            for (const auto& [n, v] : *state)
+              if (n == hand.joints()[static_cast<std::size_t>(j.mimic_of)].name) of = v;
+            EXPECT_NEAR(value, j.multiplier * of + j.offset, 1e-15) << j.name;
+          } else if (j.actuated >= 0) {
+            EXPECT_EQ(value, actuated[static_cast<std::size_t>(j.actuated)].second) << j.name;
+          }
+        }
+        EXPECT_EQ(moving, state->size());
+      }
+    }
+    // An older file (no root pose, no joint states): the exports fill them from the hand.
+    json old = json::parse(text);
+    for (const char* k : {"root_link", "X_tcp_root", "urdf"}) old["hand"].erase(k);
+    for (json& gr : old["grasps"])
+      for (const char* k : {"X_object_root", "root_position", "root_quat_xyzw", "grasp_joint_state", "pregrasp_joint_state"})
+        gr.erase(k);
+    const g::io::GraspsFile older = g::io::readGraspsFile(old.dump(), "older");
+    EXPECT_FALSE(older.hand.X_tcp_root.has_value());
+    for (const ex::Format f : {ex::Format::MoveIt, ex::Format::Isaac, ex::Format::GraspGen})
+      EXPECT_EQ(ex::exportGrasps(older, hand, f), ex::exportGrasps(file, hand, f)) << c.hand;
+    // Fields that disagree with the ones they derive from are refused, naming the field.
+    json bad = json::parse(text);
+    bad["grasps"][0]["X_object_root"][0][3] = bad["grasps"][0]["X_object_root"][0][3].get<double>() + 0.01;
+    try {
+      g::io::readGraspsFile(bad.dump(), "bad");
+      ADD_FAILURE() << "no exception";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("grasps[0].X_object_root: differs from X_object_tcp * hand.X_tcp_root"),
+                std::string::npos)
+          << e.what();
+    }
+    bad = json::parse(text);
+    bad["grasps"][0]["grasp_joint_state"].erase(file.hand.joint_names[0]);
+    EXPECT_THROW(g::io::readGraspsFile(bad.dump(), "bad"), std::invalid_argument);
+    // A hand whose TCP differs from the file's is not the file's hand.
+    bad = json::parse(text);
+    bad["hand"]["X_tcp_root"][2][3] = bad["hand"]["X_tcp_root"][2][3].get<double>() + 0.001;
+    for (json& gr : bad["grasps"]) gr.erase("X_object_root");
+    try {
+      ex::exportGrasps(g::io::readGraspsFile(bad.dump(), "bad"), hand, ex::Format::MoveIt);
+      ADD_FAILURE() << "no exception";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("away from the grasps file's hand.X_tcp_root"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // GraspGen's transforms are X_object_root: composed with X_root_tcp they give back X_object_tcp;

@@ -47,8 +47,8 @@ using graspsynth::testing::slurp;
 
 const std::string kSource = GRASPSYNTH_SOURCE_DIR;
 const std::string kBinary = GRASPSYNTH_BINARY_DIR;
-const std::string kFranka = kSource + "/examples/hands/franka_hand.json";
-const std::string kAllegro = kSource + "/examples/hands/allegro_hand.json";
+const std::string kFranka = kSource + "/tests/hands/franka_hand.json";
+const std::string kAllegro = kSource + "/tests/hands/allegro_hand.json";
 const std::string kAllegroUrdf =
     kSource + "/../shared/hands/allegro_hand/kuka_allegro_description/allegro_touch_sensor.urdf";
 const std::string kFrankaUrdf =

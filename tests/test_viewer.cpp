@@ -56,7 +56,7 @@ namespace {
 
 const std::string kSource = GRASPSYNTH_SOURCE_DIR;
 const std::string kMug = kSource + "/meshes/mug.obj";
-const std::string kFranka = kSource + "/examples/hands/franka_hand.json";
+const std::string kFranka = kSource + "/tests/hands/franka_hand.json";
 const std::string kFrankaUrdf =
     kSource + "/../shared/hands/franka_panda_hand/franka_description/robots/franka_panda_gripper.urdf";
 const std::string kMustardScan =

@@ -93,9 +93,8 @@ void gripperTranslation(std::ostringstream& out, const char* name, const std::st
       << "    min_distance: " << num(o.min_distance_fraction * distance) << "\n";
 }
 
-std::string moveit(const io::GraspsFile& file, const planner::Hand& hand, const ExportOptions& o) {
-  const Eigen::Isometry3d X_tcp_root = tcpToRoot(hand);
-  const std::string& root = hand.links().front().name;
+std::string moveit(const io::GraspsFile& file, const ExportOptions& o) {
+  const std::string& root = file.hand.root_link;
   std::ostringstream out;
   out << "# moveit_msgs/msg/Grasp list written by graspsynth export from a " << file.schema
       << " file, the hand '" << file.hand.name << "', " << file.grasps.size() << " grasp"
@@ -103,11 +102,11 @@ std::string moveit(const io::GraspsFile& file, const planner::Hand& hand, const 
       << o.object_frame << "' (the object frame); directions in that frame.\n";
   if (file.grasps.empty()) out << "[]\n";
   for (const io::GraspRecord& g : file.grasps) {
-    const Eigen::Isometry3d X_object_root = g.X_object_tcp * X_tcp_root;
+    const Eigen::Isometry3d& X_object_root = *g.X_object_root;
     const Eigen::Quaterniond q = quaternion(X_object_root);
     out << "- id: " << quoted("grasp_" + std::to_string(g.rank)) << "\n";
-    posture(out, "pre_grasp_posture", root, jointState(hand, g.pregrasp_joints));
-    posture(out, "grasp_posture", root, jointState(hand, g.grasp_joints));
+    posture(out, "pre_grasp_posture", root, g.pregrasp_joint_state);
+    posture(out, "grasp_posture", root, g.grasp_joint_state);
     out << "  grasp_pose:\n"
         << "    header: " << header(o.object_frame) << "\n"
         << "    pose:\n"
@@ -124,8 +123,7 @@ std::string moveit(const io::GraspsFile& file, const planner::Hand& hand, const 
   return out.str();
 }
 
-std::string isaac(const io::GraspsFile& file, const planner::Hand& hand, const ExportOptions& o) {
-  const Eigen::Isometry3d X_tcp_root = tcpToRoot(hand);
+std::string isaac(const io::GraspsFile& file, const ExportOptions& o) {
   double best = 0.0;
   for (const io::GraspRecord& g : file.grasps) best = std::max(best, g.score);
   std::ostringstream out;
@@ -133,7 +131,7 @@ std::string isaac(const io::GraspsFile& file, const planner::Hand& hand, const E
       << "# confidence = score / best score of the file (metric " << file.run.metric << ").\n"
       << "format: isaac_grasp\nformat_version: 1.0\n"
       << "object_frame: " << quoted(o.object_frame) << "\n"
-      << "gripper_frame: " << quoted(hand.links().front().name) << "\n";
+      << "gripper_frame: " << quoted(file.hand.root_link) << "\n";
   if (file.grasps.empty()) {
     out << "grasps: {}\n";
     return out.str();
@@ -144,7 +142,7 @@ std::string isaac(const io::GraspsFile& file, const planner::Hand& hand, const E
     for (const auto& [n, v] : values) out << "      " << quoted(n) << ": " << num(v) << "\n";
   };
   for (const io::GraspRecord& g : file.grasps) {
-    const Eigen::Isometry3d X_object_root = g.X_object_tcp * X_tcp_root;
+    const Eigen::Isometry3d& X_object_root = *g.X_object_root;
     const Eigen::Quaterniond q = quaternion(X_object_root);
     const Eigen::Vector3d p = X_object_root.translation();
     out << "  " << quoted("grasp_" + std::to_string(g.rank)) << ":\n"
@@ -157,12 +155,11 @@ std::string isaac(const io::GraspsFile& file, const planner::Hand& hand, const E
   return out.str();
 }
 
-std::string graspgen(const io::GraspsFile& file, const planner::Hand& hand) {
-  const Eigen::Isometry3d X_tcp_root = tcpToRoot(hand);
+std::string graspgen(const io::GraspsFile& file) {
   nlohmann::ordered_json transforms = nlohmann::ordered_json::array(), mask = nlohmann::ordered_json::array(),
                          scores = nlohmann::ordered_json::array();
   for (const io::GraspRecord& g : file.grasps) {
-    const Eigen::Matrix4d m = (g.X_object_tcp * X_tcp_root).matrix();
+    const Eigen::Matrix4d m = g.X_object_root->matrix();
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();
     for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
     transforms.push_back(rows);
@@ -175,7 +172,7 @@ std::string graspgen(const io::GraspsFile& file, const planner::Hand& hand) {
   j["grasps"] = {{"transforms", transforms}, {"object_in_gripper", mask}};
   j["graspsynth"] = {{"schema", file.schema},
                      {"hand", file.hand.name},
-                     {"base_link", hand.links().front().name},
+                     {"base_link", file.hand.root_link},
                      {"metric", file.run.metric},
                      {"scores", scores}};
   return j.dump(1) + "\n";
@@ -195,33 +192,15 @@ std::string formatNames() {
   return s;
 }
 
-Eigen::Isometry3d tcpToRoot(const planner::Hand& hand) { return hand.linkPoses(hand.openJoints()).front(); }
-
-std::vector<std::pair<std::string, double>> jointState(
-    const planner::Hand& hand, const std::vector<std::pair<std::string, double>>& actuated) {
-  Eigen::VectorXd q(hand.dof());
-  for (int i = 0; i < hand.dof(); ++i) {
-    if (i >= static_cast<int>(actuated.size()) || actuated[i].first != hand.actuated()[i].name)
-      throw InputError("hand", "the joint map does not list the hand's actuated joints in order");
-    q(i) = actuated[i].second;
-  }
-  const Eigen::VectorXd values = hand.jointValues(q);
-  std::vector<std::pair<std::string, double>> state;
-  for (std::size_t j = 0; j < hand.joints().size(); ++j)
-    if (hand.joints()[j].type != planner::HandJoint::Type::Fixed)
-      state.emplace_back(hand.joints()[j].name, values(static_cast<Eigen::Index>(j)));
-  return state;
-}
-
 std::string exportGrasps(const io::GraspsFile& file, const planner::Hand& hand, Format format,
                          const ExportOptions& options) {
-  io::checkHandMatches(file, hand);
+  const io::GraspsFile full = io::withHandState(file, hand);
   if (!(options.min_distance_fraction >= 0 && options.min_distance_fraction <= 1))
     throw InputError("min_distance_fraction", num(options.min_distance_fraction) + " is invalid, expected 0..1");
   switch (format) {
-    case Format::MoveIt: return moveit(file, hand, options);
-    case Format::Isaac: return isaac(file, hand, options);
-    case Format::GraspGen: return graspgen(file, hand);
+    case Format::MoveIt: return moveit(full, options);
+    case Format::Isaac: return isaac(full, options);
+    case Format::GraspGen: return graspgen(full);
   }
   return "";
 }

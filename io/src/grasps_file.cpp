@@ -69,6 +69,12 @@ OrderedJson poseJson(const Eigen::Isometry3d& X) {
   return a;
 }
 
+// The rotation of X as (x, y, z, w).
+OrderedJson quatJson(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return OrderedJson::array({q.x(), q.y(), q.z(), q.w()});
+}
+
 template <typename T>
 OrderedJson optional(const std::optional<T>& v) {
   return v ? OrderedJson(*v) : OrderedJson(nullptr);
@@ -177,8 +183,11 @@ GraspRecord readGrasp(const Field& f, int expected_rank) {
   if (const auto notes = q.find("notes"))
     for (std::size_t i = 0; i < notes->size(); ++i) g.quality.notes.push_back((*notes)[i].string());
   g.X_object_tcp = readPose(f.at("X_object_tcp"));
+  if (const auto root = f.find("X_object_root")) g.X_object_root = readPose(*root);
   g.pregrasp_joints = readJoints(f.at("pregrasp_joints"));
   g.grasp_joints = readJoints(f.at("grasp_joints"));
+  if (const auto s = f.find("pregrasp_joint_state")) g.pregrasp_joint_state = readJoints(*s);
+  if (const auto s = f.find("grasp_joint_state")) g.grasp_joint_state = readJoints(*s);
   const Field approach = f.at("approach");
   g.approach_direction = approach.at("direction").vec3();
   if (std::abs(g.approach_direction.stableNorm() - 1) > 1e-6) approach.at("direction").fail("expected a unit vector");
@@ -192,6 +201,32 @@ GraspRecord readGrasp(const Field& f, int expected_rank) {
   const Field contacts = f.at("contacts");
   for (std::size_t i = 0; i < contacts.size(); ++i) g.contacts.push_back(readContact(contacts[i]));
   return g;
+}
+
+// The fields a grasp derives from others agree with them: X_object_root = X_object_tcp *
+// hand.X_tcp_root, and each joint state holds the actuated joints at their joint-map values.
+void checkHandState(const Field& f, const GraspRecord& g, const HandInfo& hand) {
+  if (g.X_object_root && hand.X_tcp_root) {
+    const Eigen::Matrix4d d = (g.X_object_tcp * *hand.X_tcp_root).matrix() - g.X_object_root->matrix();
+    if (!(d.cwiseAbs().maxCoeff() <= 1e-6))
+      f.at("X_object_root").fail("differs from X_object_tcp * hand.X_tcp_root by " + roundTrip(d.cwiseAbs().maxCoeff()));
+  }
+  const auto check = [&](const char* name, const std::vector<std::pair<std::string, double>>& state,
+                         const std::vector<std::pair<std::string, double>>& actuated) {
+    if (state.empty()) return;
+    for (const auto& [joint, value] : actuated) {
+      bool found = false;
+      for (const auto& [n, v] : state)
+        if (n == joint) {
+          found = true;
+          if (!(std::abs(v - value) <= 1e-12 * std::max(1.0, std::abs(value))))
+            f.at(name).fail("'" + joint + "' is " + roundTrip(v) + ", its joint map says " + roundTrip(value));
+        }
+      if (!found) f.at(name).fail("misses the actuated joint '" + joint + "'");
+    }
+  };
+  check("grasp_joint_state", g.grasp_joint_state, g.grasp_joints);
+  check("pregrasp_joint_state", g.pregrasp_joint_state, g.pregrasp_joints);
 }
 
 planner::StatusCounts readCounts(const Field& f) {
@@ -228,6 +263,9 @@ GraspsFile fromPlan(const planner::Hand& hand, const planner::PlanOptions& optio
   f.hand.name = hand.name();
   f.hand.source = hand.source();
   f.hand.tcp_link = hand.tcpLink();
+  f.hand.root_link = hand.rootLink();
+  f.hand.X_tcp_root = hand.rootPose();
+  if (!cfg.urdf_path.empty()) f.hand.urdf = cfg.urdf_path;
   for (const auto& a : hand.actuated()) f.hand.joint_names.push_back(a.name);
   f.hand.contact_links = cfg.contact_links;
   f.hand.contact_model = cfg.contact_model;
@@ -280,8 +318,11 @@ GraspsFile fromPlan(const planner::Hand& hand, const planner::PlanOptions& optio
     g.quality = c.quality;
     g.wrench = r.wrench_options;
     g.X_object_tcp = c.X_object_tcp;
+    g.X_object_root = c.X_object_tcp * *f.hand.X_tcp_root;
     g.pregrasp_joints = jointPairs(hand, c.pregrasp_joints);
     g.grasp_joints = jointPairs(hand, c.grasp_joints);
+    g.pregrasp_joint_state = hand.jointState(c.pregrasp_joints);
+    g.grasp_joint_state = hand.jointState(c.grasp_joints);
     g.approach_direction = c.X_object_tcp.linear() * cfg.approach_axis;
     g.approach_distance = cfg.pregrasp_distance;
     g.retreat_direction = c.retreat_direction.squaredNorm() > 0 ? c.retreat_direction : Eigen::Vector3d(-g.approach_direction);
@@ -304,6 +345,11 @@ std::string toJson(const GraspsFile& f) {
                  "after object.units and object.scale)"},
       {"X_object_tcp", "pose of the hand's TCP frame in the object frame, row-major 4x4"},
       {"quaternion", "quat_xyzw = rotation of X_object_tcp, (x, y, z, w)"},
+      {"X_object_root", "pose of the hand's root link (hand.root_link) in the object frame, row-major "
+                        "4x4 = X_object_tcp * hand.X_tcp_root; root_position, root_quat_xyzw its parts"},
+      {"joint_states", "grasp_joint_state and pregrasp_joint_state: every moving joint of the hand, "
+                       "mimic joints included (multiplier * value + offset) [rad, m]; grasp_joints and "
+                       "pregrasp_joints: the actuated joints only"},
       {"normals", "contact normals point out of the object; fingers push along -normal"},
       {"approach_axis_tcp", vec(f.hand.approach_axis_tcp)},
       {"closing_axis_tcp", vec(f.hand.closing_axis_tcp)},
@@ -326,6 +372,9 @@ std::string toJson(const GraspsFile& f) {
   doc["hand"] = {{"name", f.hand.name},
                  {"source", f.hand.source},
                  {"tcp_link", f.hand.tcp_link},
+                 {"root_link", f.hand.root_link},
+                 {"X_tcp_root", f.hand.X_tcp_root ? poseJson(*f.hand.X_tcp_root) : OrderedJson(nullptr)},
+                 {"urdf", optional(f.hand.urdf)},
                  {"joint_names", f.hand.joint_names},
                  {"contact_links", f.hand.contact_links},
                  {"contact_model", quality::toString(f.hand.contact_model)},
@@ -395,10 +444,16 @@ std::string toJson(const GraspsFile& f) {
     j["quality"] = qualityJson(g, f.hand.mu);
     j["X_object_tcp"] = poseJson(g.X_object_tcp);
     j["position"] = vec(g.X_object_tcp.translation());
-    const Eigen::Quaterniond q(g.X_object_tcp.linear());
-    j["quat_xyzw"] = OrderedJson::array({q.x(), q.y(), q.z(), q.w()});
+    j["quat_xyzw"] = quatJson(g.X_object_tcp);
+    if (g.X_object_root) {
+      j["X_object_root"] = poseJson(*g.X_object_root);
+      j["root_position"] = vec(g.X_object_root->translation());
+      j["root_quat_xyzw"] = quatJson(*g.X_object_root);
+    }
     j["pregrasp_joints"] = jointMap(g.pregrasp_joints);
     j["grasp_joints"] = jointMap(g.grasp_joints);
+    j["pregrasp_joint_state"] = jointMap(g.pregrasp_joint_state);
+    j["grasp_joint_state"] = jointMap(g.grasp_joint_state);
     j["approach"] = {{"direction", vec(g.approach_direction)}, {"distance", g.approach_distance}};
     j["retreat"] = {{"direction", vec(g.retreat_direction)}, {"distance", g.approach_distance}};
     j["width"] = optional(g.width);
@@ -456,6 +511,9 @@ GraspsFile readGraspsFile(const std::string& text, const std::string& source) {
     f.hand.name = hand.at("name").string();
     f.hand.source = hand.at("source").string();
     f.hand.tcp_link = hand.at("tcp_link").string();
+    if (const auto v = hand.find("root_link")) f.hand.root_link = v->string();
+    if (const auto v = hand.find("X_tcp_root"); v && !v->value().is_null()) f.hand.X_tcp_root = readPose(*v);
+    if (const auto v = hand.find("urdf"); v && !v->value().is_null()) f.hand.urdf = v->string();
     const Field names = hand.at("joint_names");
     for (std::size_t i = 0; i < names.size(); ++i) f.hand.joint_names.push_back(names[i].string());
     const Field links = hand.at("contact_links");
@@ -563,6 +621,7 @@ GraspsFile readGraspsFile(const std::string& text, const std::string& source) {
       for (std::size_t k = 0; k < g.grasp_joints.size(); ++k)
         if (g.grasp_joints[k].first != f.hand.joint_names[k] || g.pregrasp_joints[k].first != f.hand.joint_names[k])
           grasps[i].fail("joint maps must list hand.joint_names in order");
+      checkHandState(grasps[i], g, f.hand);
       f.grasps.push_back(std::move(g));
     }
     return f;

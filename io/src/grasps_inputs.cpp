@@ -99,6 +99,34 @@ void checkHandMatches(const GraspsFile& file, const planner::Hand& hand) {
   for (const auto& l : links)
     if (hand.linkIndex(l) < 0)
       throw InputError("hand", which + " has no link '" + l + "', which the grasps file names");
+  if (!file.hand.root_link.empty() && file.hand.root_link != hand.rootLink())
+    throw InputError("hand", which + " has the root link '" + hand.rootLink() + "', the grasps file's hand '" +
+                                 file.hand.root_link + "'");
+  if (file.hand.X_tcp_root) {
+    const double d = (file.hand.X_tcp_root->matrix() - hand.rootPose().matrix()).cwiseAbs().maxCoeff();
+    if (!(d <= 1e-9))
+      throw InputError("hand", which + " places its root link " + roundTrip(d) +
+                                   " away from the grasps file's hand.X_tcp_root (another TCP or URDF?)");
+  }
+}
+
+GraspsFile withHandState(GraspsFile file, const planner::Hand& hand) {
+  checkHandMatches(file, hand);
+  file.hand.root_link = hand.rootLink();
+  if (!file.hand.X_tcp_root) file.hand.X_tcp_root = hand.rootPose();
+  const auto actuated = [&](const std::vector<std::pair<std::string, double>>& joints) {
+    if (joints.size() != static_cast<std::size_t>(hand.dof()))
+      throw InputError("hand", "a grasp's joint map does not list the hand's actuated joints");
+    Eigen::VectorXd q(hand.dof());
+    for (int i = 0; i < hand.dof(); ++i) q(i) = joints[static_cast<std::size_t>(i)].second;
+    return q;
+  };
+  for (GraspRecord& g : file.grasps) {
+    if (!g.X_object_root) g.X_object_root = g.X_object_tcp * *file.hand.X_tcp_root;
+    if (g.grasp_joint_state.empty()) g.grasp_joint_state = hand.jointState(actuated(g.grasp_joints));
+    if (g.pregrasp_joint_state.empty()) g.pregrasp_joint_state = hand.jointState(actuated(g.pregrasp_joints));
+  }
+  return file;
 }
 
 planner::Hand loadHandOf(const GraspsFile& file, const GraspsInputs& inputs) {

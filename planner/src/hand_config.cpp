@@ -95,6 +95,7 @@ HandConfig parseHandConfig(const std::string& json_text, const std::string& base
         package_dirs[package] = resolved(dir.string(), base_dir);
     if (auto f = root.find("urdf")) {
       const std::string path = resolved(f->string(), base_dir);
+      c.urdf_path = fs::absolute(path).lexically_normal().string();
       urdf_xml = readFile(path, "urdf", "the URDF file");
       c.mesh_dirs.push_back(fs::absolute(path).lexically_normal().parent_path().string());
     } else if (urdf_xml.empty()) {

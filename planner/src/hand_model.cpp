@@ -159,6 +159,14 @@ std::vector<Eigen::Isometry3d> Hand::linkPosesFromJoints(
   return X;
 }
 
+std::vector<std::pair<std::string, double>> Hand::jointState(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  const Eigen::VectorXd values = jointValues(q);
+  std::vector<std::pair<std::string, double>> state;
+  for (std::size_t j = 0; j < joints_.size(); ++j)
+    if (joints_[j].type != HandJoint::Type::Fixed) state.emplace_back(joints_[j].name, values(static_cast<Eigen::Index>(j)));
+  return state;
+}
+
 std::vector<Eigen::Isometry3d> Hand::linkPoses(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   return linkPosesFromJoints(jointValues(q));
 }

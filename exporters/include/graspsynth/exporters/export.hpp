@@ -11,9 +11,9 @@
 //             multiplies them by the gripper config's transform_offset_from_asset_to_graspgen_
 //             convention), grasps.object_in_gripper = true for every grasp of the file.
 //
-// Frames: X_object_root = X_object_tcp * X_tcp_root, with X_tcp_root the hand's root link in its
-// TCP frame (Hand::linkPoses). Joint states list every moving joint of the hand (mimic joints
-// included, values from Hand::jointValues).
+// Frames: the grasps file's X_object_root (= X_object_tcp * hand.X_tcp_root, the hand's root link
+// in the object frame) and joint states (every moving joint of the hand, mimic joints included);
+// older files without them get them from the hand (io::withHandState).
 #pragma once
 
 #include "graspsynth/io/grasps_file.hpp"
@@ -41,15 +41,8 @@ struct ExportOptions {
   double min_distance_fraction = 0.5;
 };
 
-/// The hand's root link pose in its TCP frame.
-Eigen::Isometry3d tcpToRoot(const planner::Hand& hand);
-
-/// Name and value of every moving joint (revolute, continuous, prismatic; mimic joints
-/// included) for actuated values given as a file's joint map.
-std::vector<std::pair<std::string, double>> jointState(
-    const planner::Hand& hand, const std::vector<std::pair<std::string, double>>& actuated);
-
-/// The text of `file` in `format`. `hand` must be the hand of the file (io::checkHandMatches).
+/// The text of `file` in `format`. `hand` must be the hand of the file (io::checkHandMatches);
+/// it fills the fields older files lack (io::withHandState).
 std::string exportGrasps(const io::GraspsFile& file, const planner::Hand& hand, Format format,
                          const ExportOptions& options = {});
 

@@ -43,6 +43,12 @@ struct HandInfo {
   std::string name;
   std::string source;           ///< built-in name ("hand 'parallel-jaw'") or the config path
   std::string tcp_link;
+  /// The hand's root link (empty in files written before it was recorded).
+  std::string root_link;
+  /// Pose of the root link in the TCP frame (absent in older files: then from the hand).
+  std::optional<Eigen::Isometry3d> X_tcp_root;
+  /// The hand's URDF file; absent for a built-in hand (or in older files).
+  std::optional<std::string> urdf;
   std::vector<std::string> joint_names;  ///< actuated joints, in the order of the joint maps
   std::vector<std::string> contact_links;
   quality::ContactModel contact_model = quality::ContactModel::Soft;
@@ -111,8 +117,14 @@ struct GraspRecord {
   quality::QualityResult quality;       ///< computed metrics (QualityResult::computed) and notes
   quality::WrenchOptions wrench;        ///< cone_edges, torque reference and scale of `quality`
   Eigen::Isometry3d X_object_tcp = Eigen::Isometry3d::Identity();
+  /// Pose of the hand's root link in the object frame, X_object_tcp * HandInfo::X_tcp_root
+  /// (absent in older files).
+  std::optional<Eigen::Isometry3d> X_object_root;
   /// Actuated joint name -> value, in HandInfo::joint_names order.
   std::vector<std::pair<std::string, double>> pregrasp_joints, grasp_joints;
+  /// Every moving joint of the hand (mimic joints included) -> value [rad, m], in the hand's
+  /// joint order; empty in older files.
+  std::vector<std::pair<std::string, double>> pregrasp_joint_state, grasp_joint_state;
   Eigen::Vector3d approach_direction = Eigen::Vector3d::UnitZ();  ///< unit, object frame
   double approach_distance = 0.0;       ///< pre-grasp back-off along -approach_direction [m]
   /// Unit, object frame: the closed hand leaves with the object along it (approach_distance).

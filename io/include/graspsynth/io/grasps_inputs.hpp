@@ -36,8 +36,13 @@ ResolvedInputs resolveInputs(const GraspsFile& file, const GraspsInputs& inputs,
 std::vector<std::string> resolveScene(const GraspsFile& file, const GraspsInputs& inputs);
 
 /// Throws InputError (field `hand`) unless `hand` is the one the grasps were planned with: the
-/// same actuated joints in the same order, and every link the file names.
+/// same actuated joints in the same order, every link the file names, the same root link and
+/// X_tcp_root (within 1e-9) when the file records them.
 void checkHandMatches(const GraspsFile& file, const planner::Hand& hand);
+
+/// `file` with the hand fields that older files lack filled from `hand` (checkHandMatches
+/// first): hand.root_link, hand.X_tcp_root, each grasp's X_object_root and joint states.
+GraspsFile withHandState(GraspsFile file, const planner::Hand& hand);
 
 /// resolveInputs (hand only), planner::loadHand, checkHandMatches.
 planner::Hand loadHandOf(const GraspsFile& file, const GraspsInputs& inputs);

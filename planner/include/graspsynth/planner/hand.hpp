@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace graspsynth::planner {
@@ -70,6 +71,9 @@ struct HandSymmetry {
 struct HandConfig {
   std::string name;
   std::string root_link;
+  /// The URDF file the config names (absolute, as resolved against the config's folder);
+  /// empty for a built-in hand.
+  std::string urdf_path;
   std::string tcp_link;                                       ///< empty = root_link
   Eigen::Isometry3d X_tcplink_tcp = Eigen::Isometry3d::Identity();  ///< optional tcp offset
   Eigen::Vector3d approach_axis = Eigen::Vector3d::UnitZ();   ///< TCP frame
@@ -138,6 +142,15 @@ class Hand {
       const Eigen::Ref<const Eigen::VectorXd>& joint_values) const;
   /// X_tcp_link of every link for actuated values q.
   std::vector<Eigen::Isometry3d> linkPoses(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  /// The root link (links()[0]) and its pose in the TCP frame, X_tcp_root: constant, the TCP
+  /// frame is fixed to the root link (placed at the open configuration if the TCP link moves).
+  const std::string& rootLink() const { return links_.front().name; }
+  Eigen::Isometry3d rootPose() const { return X_root_tcp_.inverse(); }
+  /// Name and value of every moving joint (revolute, continuous, prismatic; mimic joints
+  /// included, value = multiplier * mimicked + offset) for actuated values q, in joints() order
+  /// [rad, m].
+  std::vector<std::pair<std::string, double>> jointState(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
   /// Bounding radius of all collision geometry about the TCP at the open configuration [m].
   double reach() const { return reach_; }
