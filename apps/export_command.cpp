@@ -1,4 +1,4 @@
-// graspsynth export GRASPS.json --format moveit|isaac|graspgen --out FILE: the grasps of a
+// graspsynth export GRASPS.json --format moveit|isaac|graspgen|acronym --out FILE: the grasps of a
 // grasps file in another tool's format (exporters/export.hpp); graspsynth hand urdf NAME: a
 // built-in hand's URDF. Exit 0, or 2 on bad input (one line naming the file, field or value;
 // nothing written).
@@ -47,9 +47,9 @@ void addExportCommand(CLI::App& app, Runner& runner) {
   auto cli = std::make_shared<ExportCli>();
   CLI::App* sub = app.add_subcommand(
       "export", "write the grasps of a grasps file for MoveIt (moveit_msgs/Grasp YAML), Isaac "
-                "(isaac_grasp YAML 1.0) or GraspGen (dataset JSON)");
+                "(isaac_grasp YAML 1.0), GraspGen (dataset JSON) or ACRONYM (HDF5)");
   sub->add_option("GRASPS", cli->input, "grasps file written by graspsynth plan")->required();
-  sub->add_option("--format", cli->format, "moveit, isaac or graspgen")->required();
+  sub->add_option("--format", cli->format, "moveit, isaac, graspgen or acronym (HDF5: a build with GRASPSYNTH_HDF5)")->required();
   sub->add_option("--out", cli->out, "the file to write (atomically; '-' for stdout)")->required();
   sub->add_option("--hand", cli->hand,
                   "built-in hand or hand config JSON, when the file's hand.source is not found "

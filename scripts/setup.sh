@@ -14,7 +14,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev
   libjs-three chromium zlib1g-dev libhdf5-dev
-  python3 python3-yaml python3-numpy
+  python3 python3-yaml python3-numpy python3-h5py
 )
 [ "${1:-}" = "--fuzz" ] && PACKAGES+=(clang-16 libclang-rt-16-dev)
 

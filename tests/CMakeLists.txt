@@ -61,6 +61,11 @@ if(GRASPSYNTH_TEST_PYTHON)
     COMMAND ${GRASPSYNTH_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/export_roundtrip.py
             $<TARGET_FILE:graspsynth> ${PROJECT_SOURCE_DIR})
   set_tests_properties(ExportRoundTrip.ReadBackByPython PROPERTIES SKIP_RETURN_CODE 77)
+  # The ACRONYM HDF5 export read back by h5py (python3-h5py); skipped without HDF5.
+  add_test(NAME ExportRoundTrip.AcronymByH5py
+    COMMAND ${GRASPSYNTH_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/export_roundtrip.py
+            $<TARGET_FILE:graspsynth> ${PROJECT_SOURCE_DIR} acronym)
+  set_tests_properties(ExportRoundTrip.AcronymByH5py PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 graspsynth_add_test(test_dataset SOURCES test_dataset.cpp
   LIBS graspsynth::dataset graspsynth::planner graspsynth::geometry nlohmann_json::nlohmann_json)

@@ -7,7 +7,11 @@ grasps file and the URDF (parsed here, independently of the C++ hand model):
   - MoveIt's joint states list every moving joint of the hand's subtree, mimic joints follow the
     URDF's mimic rule; Isaac's cspace lists the actuated joints;
   - MoveIt's approach is the file's approach direction and distance; every Grasp field present.
-Usage: export_roundtrip.py BINARY SOURCE_DIR   (exit 77 = skipped)
+  - the grasps file's own X_object_root and joint states agree with the same URDF numbers.
+With the third argument `acronym`: the ACRONYM HDF5 export read back with h5py instead, its
+transforms times the inverse of ACRONYM's gripper frame (built here from the config's axes and
+the URDF) are X_object_tcp within 1e-9, the gripper's x axis is the URDF finger joint's axis.
+Usage: export_roundtrip.py BINARY SOURCE_DIR [acronym]   (exit 77 = skipped)
 """
 import json
 import math
@@ -25,6 +29,13 @@ except ImportError as e:  # the packages are in scripts/setup.sh
     sys.exit(77)
 
 binary, source = sys.argv[1], sys.argv[2]
+mode = sys.argv[3] if len(sys.argv) > 3 else "yaml"
+if mode == "acronym":
+    try:
+        import h5py
+    except ImportError as e:
+        print(f"skipped: {e} (apt-get install python3-h5py)")
+        sys.exit(77)
 config_path = os.path.join(source, "tests/hands/franka_hand.json")
 config = json.load(open(config_path))
 urdf_path = os.path.normpath(os.path.join(os.path.dirname(config_path), config["urdf"]))
@@ -89,6 +100,55 @@ def pose(position, quat_xyzw):
     return T
 
 
+def check_joint_state(values, actuated, what):
+    """values: every moving joint -> value; actuated: the actuated joints' values."""
+    check(sorted(values) == sorted(j.get("name") for j in moving), f"{what}: joints {sorted(values)}")
+    for j in moving:
+        mimic = j.find("mimic")
+        if mimic is None:
+            check(abs(values[j.get("name")] - actuated[j.get("name")]) < 1e-12, f"{what}: {j.get('name')}")
+        else:
+            expected = float(mimic.get("multiplier", 1)) * values[mimic.get("joint")] + float(mimic.get("offset", 0))
+            check(abs(values[j.get("name")] - expected) < 1e-12, f"{what}: mimic {j.get('name')}")
+
+
+def acronym(tmp, grasps_path, grasps):
+    path = os.path.join(tmp, "g.h5")
+    r = subprocess.run([binary, "export", grasps_path, "--format", "acronym", "--out", path],
+                       capture_output=True, text=True)
+    if r.returncode == 2 and "built without HDF5" in r.stderr:
+        print(f"skipped: {r.stderr.strip()}")
+        sys.exit(77)
+    check(r.returncode == 0, f"acronym: export failed: {r.stderr}")
+    f = h5py.File(path, "r")
+    T = np.array(f["grasps/transforms"])
+    check(T.shape == (len(grasps), 4, 4), f"acronym: transforms {T.shape}")
+    # ACRONYM's gripper frame (acronym_tools create_gripper_marker: base at the origin, fingers at
+    # x = +-0.041 m, reaching along +z): z = approach, x = closing axis, at the root link.
+    z = np.array(config["approach_axis"], float)
+    x = np.array(config["closing_axis"], float)
+    X_tcp_gripper = np.eye(4)
+    X_tcp_gripper[:3, :3] = np.column_stack([x, np.cross(z, x), z])
+    X_tcp_gripper[:3, 3] = np.linalg.inv(X_root_tcp)[:3, 3]
+    X_gripper_tcp = np.linalg.inv(X_tcp_gripper)
+    check(np.abs(np.array(f["graspsynth/X_gripper_tcp"]) - X_gripper_tcp).max() < 1e-12, "acronym: X_gripper_tcp")
+    X_root_gripper = X_root_tcp @ X_tcp_gripper
+    finger = next(j for j in moving if j.find("mimic") is None)
+    axis = np.array([float(v) for v in finger.find("axis").get("xyz").split()])
+    check(finger.find("parent").get("link") == root, "acronym: the finger joint hangs from the root link")
+    axis_root = origin(finger)[:3, :3] @ axis
+    check(abs(abs(X_root_gripper[:3, 0] @ axis_root) - 1) < 1e-12, "acronym: gripper x is not the finger axis")
+    for i, g in enumerate(grasps):
+        check(np.abs(T[i] @ X_gripper_tcp - np.array(g["X_object_tcp"])).max() < 1e-9, f"acronym {i}: transform")
+    check(f["object/file"][()].decode() == json.load(open(grasps_path))["object"]["file"], "acronym: object/file")
+    check(f["object/scale"][()] == 1.0, "acronym: object/scale")
+    check("object/mass" in f, "acronym: object/mass")
+    q = f["grasps/qualities/graspsynth"]
+    check(list(q["force_closure"]) == [1] * len(grasps), "acronym: force_closure")
+    check(list(q["score"]) == [g["score"] for g in grasps], "acronym: score")
+    check(list(q["epsilon_l1"]) == [g["quality"]["epsilon_l1"] for g in grasps], "acronym: epsilon_l1")
+
+
 with tempfile.TemporaryDirectory() as tmp:
     grasps_path = os.path.join(tmp, "g.json")
     subprocess.run([binary, "plan", os.path.join(source, "meshes/mug.obj"), "--hand", config_path,
@@ -96,6 +156,20 @@ with tempfile.TemporaryDirectory() as tmp:
                     "--num-grasps", "5", "--no-progress", "--out", grasps_path], check=True)
     grasps = json.load(open(grasps_path))["grasps"]
     check(len(grasps) > 0, "the plan found no grasp")
+    if mode == "acronym":
+        acronym(tmp, grasps_path, grasps)
+        if failures:
+            print("\n".join(failures))
+            sys.exit(1)
+        print(f"ok: {len(grasps)} grasps read back from the ACRONYM HDF5 file")
+        sys.exit(0)
+    for i, g in enumerate(grasps):  # the grasps file's own root pose and joint states
+        check(np.abs(np.array(g["X_object_root"]) @ X_root_tcp - np.array(g["X_object_tcp"])).max() < 1e-9,
+              f"grasps file {i}: X_object_root x X_root_tcp != X_object_tcp")
+        check(np.abs(pose(g["root_position"], g["root_quat_xyzw"]) - np.array(g["X_object_root"])).max() < 1e-12,
+              f"grasps file {i}: root_position / root_quat_xyzw")
+        check_joint_state(g["grasp_joint_state"], g["grasp_joints"], f"grasps file {i}: grasp_joint_state")
+        check_joint_state(g["pregrasp_joint_state"], g["pregrasp_joints"], f"grasps file {i}: pregrasp_joint_state")
     out = {}
     for fmt in ("moveit", "isaac", "graspgen"):
         path = os.path.join(tmp, fmt)
@@ -115,15 +189,8 @@ with tempfile.TemporaryDirectory() as tmp:
         check(m["grasp_pose"]["header"]["frame_id"] == "object", f"moveit {i}: frame_id")
         for key, joints_key in (("grasp_posture", "grasp_joints"), ("pre_grasp_posture", "pregrasp_joints")):
             names = m[key]["joint_names"]
-            values = dict(zip(names, m[key]["points"][0]["positions"]))
-            check(sorted(names) == sorted(j.get("name") for j in moving), f"moveit {i}: {key} joints {names}")
-            for j in moving:
-                mimic = j.find("mimic")
-                if mimic is None:
-                    check(abs(values[j.get("name")] - g[joints_key][j.get("name")]) < 1e-12, f"moveit {i}: {key}")
-                else:
-                    expected = float(mimic.get("multiplier", 1)) * values[mimic.get("joint")] + float(mimic.get("offset", 0))
-                    check(abs(values[j.get("name")] - expected) < 1e-12, f"moveit {i}: mimic {j.get('name')}")
+            check(len(names) == len(set(names)), f"moveit {i}: {key} names a joint twice")
+            check_joint_state(dict(zip(names, m[key]["points"][0]["positions"])), g[joints_key], f"moveit {i}: {key}")
         a = m["pre_grasp_approach"]
         v = a["direction"]["vector"]
         check(np.abs(np.array([v["x"], v["y"], v["z"]]) - np.array(g["approach"]["direction"])).max() < 1e-12,

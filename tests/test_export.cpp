@@ -224,7 +224,7 @@ TEST(Export, FormatsAndBadInputNameTheProblem) {
     ex::formatFromString("urdf");
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("format: 'urdf' is unknown, expected one of moveit, isaac, graspgen"),
+    EXPECT_NE(std::string(e.what()).find("format: 'urdf' is unknown, expected one of moveit, isaac, graspgen, acronym"),
               std::string::npos)
         << e.what();
   }
@@ -257,7 +257,7 @@ TEST(ExportCli, BadInputIsOneLine) {
     std::string args, fragment;
   };
   const Case cases[] = {
-      {grasps + " --format urdf --out " + s.path + "/x", "--format: 'urdf' is unknown, expected one of moveit, isaac, graspgen"},
+      {grasps + " --format urdf --out " + s.path + "/x", "--format: 'urdf' is unknown, expected one of moveit, isaac, graspgen, acronym"},
       {s.path + "/other.json --format isaac --out " + s.path + "/x", "schema"},
       {s.path + "/missing.json --format isaac --out " + s.path + "/x", "missing.json"},
       {grasps + " --format isaac --out " + s.path + "/folder", "folder"},

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -288,4 +289,95 @@ TEST(MeshReaders, MutatedFilesLoadOrFailCleanly) {
   // Both outcomes occur: the mutations neither all break the files nor all leave them valid.
   EXPECT_GT(loaded, 100);
   EXPECT_GT(rejected, 100);
+}
+
+namespace {
+
+// A COLLADA file of one triangle list with the given up axis and vertex coordinates (metres).
+std::string colladaFile(const std::string& up_axis, const std::vector<Eigen::Vector3d>& vertices,
+                        const std::vector<std::array<int, 3>>& triangles) {
+  std::ostringstream pos, idx;
+  pos.precision(17);
+  for (const auto& v : vertices) pos << v.x() << " " << v.y() << " " << v.z() << " ";
+  for (const auto& t : triangles) idx << t[0] << " " << t[1] << " " << t[2] << " ";
+  std::ostringstream dae;
+  dae << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+      << "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
+      << "  <asset><unit name=\"meter\" meter=\"1\"/><up_axis>" << up_axis << "</up_axis></asset>\n"
+      << "  <library_geometries><geometry id=\"g\"><mesh>\n"
+      << "    <source id=\"p\"><float_array id=\"pa\" count=\"" << 3 * vertices.size() << "\">" << pos.str()
+      << "</float_array><technique_common><accessor source=\"#pa\" count=\"" << vertices.size()
+      << "\" stride=\"3\"><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
+      << "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
+      << "    <vertices id=\"v\"><input semantic=\"POSITION\" source=\"#p\"/></vertices>\n"
+      << "    <triangles count=\"" << triangles.size() << "\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>"
+      << idx.str() << "</p></triangles>\n"
+      << "  </mesh></geometry></library_geometries>\n"
+      << "  <library_visual_scenes><visual_scene id=\"s\"><node id=\"n\"><instance_geometry url=\"#g\"/></node>"
+      << "</visual_scene></library_visual_scenes>\n"
+      << "  <scene><instance_visual_scene url=\"#s\"/></scene>\n</COLLADA>\n";
+  return dae.str();
+}
+
+std::string objFile(const std::vector<Eigen::Vector3d>& vertices, const std::vector<std::array<int, 3>>& triangles) {
+  std::ostringstream obj;
+  obj.precision(17);
+  for (const auto& v : vertices) obj << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+  for (const auto& t : triangles) obj << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
+  return obj.str();
+}
+
+// The vertices as sorted columns (loaders may reorder them).
+std::vector<std::array<double, 3>> sortedVertices(const g::TriangleMesh& m) {
+  std::vector<std::array<double, 3>> v;
+  for (Eigen::Index i = 0; i < m.vertices.cols(); ++i) v.push_back({m.vertices(0, i), m.vertices(1, i), m.vertices(2, i)});
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+}  // namespace
+
+// COLLADA's up axis: a finger-like box written as OBJ and as a Z_UP DAE (the same coordinates), a
+// Y_UP DAE and an X_UP DAE (the coordinates each up axis implies by the COLLADA 1.4 spec's
+// right/up/in axes) load as the same geometry, within float precision.
+TEST(MeshReaders, ColladaUpAxisGivesTheObjGeometry) {
+  TempDir dir;
+  // An asymmetric box (0.02 x 0.01 x 0.05 m, off the origin): any turn shows.
+  std::vector<Eigen::Vector3d> v;
+  for (int i = 0; i < 8; ++i)
+    v.emplace_back(0.003 + 0.02 * (i & 1), -0.004 + 0.01 * ((i >> 1) & 1), 0.01 + 0.05 * ((i >> 2) & 1));
+  const std::vector<std::array<int, 3>> t = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  writeFile(dir.path() + "/finger.obj", objFile(v, t));
+  writeFile(dir.path() + "/finger_z.dae", colladaFile("Z_UP", v, t));
+  // Y_UP: the file's y is up; the Z-up geometry (x, y, z) is stored as (x, z, -y).
+  std::vector<Eigen::Vector3d> y_up, x_up;
+  for (const auto& p : v) {
+    y_up.emplace_back(p.x(), p.z(), -p.y());
+    x_up.emplace_back(p.z(), -p.x(), -p.y());  // X_UP: right = -y, up = x, in = z (COLLADA 1.4 spec)
+  }
+  writeFile(dir.path() + "/finger_y.dae", colladaFile("Y_UP", y_up, t));
+  writeFile(dir.path() + "/finger_x.dae", colladaFile("X_UP", x_up, t));
+  const auto reference = sortedVertices(g::loadMesh(dir.path() + "/finger.obj"));
+  ASSERT_EQ(reference.size(), 8u);
+  for (const char* name : {"finger_z.dae", "finger_y.dae", "finger_x.dae"}) {
+    const auto got = sortedVertices(g::loadMesh(dir.path() + "/" + name));
+    ASSERT_EQ(got.size(), reference.size()) << name;
+    for (std::size_t i = 0; i < got.size(); ++i)
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(got[i][k], reference[i][k], 1e-8) << name << " vertex " << i;
+  }
+}
+
+// The Franka's visual finger (COLLADA, Z_UP) and its collision finger (OBJ) are two meshes of the
+// same finger: their bounding boxes agree within 5 mm (turned 90 degrees they would differ by cm).
+TEST(MeshReaders, FrankaColladaFingerLiesLikeItsObj) {
+  const std::string dir = sharedMeshesDir();
+  if (dir.empty()) GTEST_SKIP() << "shared meshes not found";
+  const std::string meshes = dir + "/../hands/franka_panda_hand/franka_description/meshes/";
+  const g::TriangleMesh dae = g::loadMesh(meshes + "visual/finger.dae");
+  const g::TriangleMesh obj = g::loadMesh(meshes + "collision/finger.obj");
+  const Eigen::Vector3d dae_min = dae.vertices.rowwise().minCoeff(), dae_max = dae.vertices.rowwise().maxCoeff();
+  const Eigen::Vector3d obj_min = obj.vertices.rowwise().minCoeff(), obj_max = obj.vertices.rowwise().maxCoeff();
+  EXPECT_LE((dae_min - obj_min).cwiseAbs().maxCoeff(), 0.005) << dae_min.transpose() << " vs " << obj_min.transpose();
+  EXPECT_LE((dae_max - obj_max).cwiseAbs().maxCoeff(), 0.005) << dae_max.transpose() << " vs " << obj_max.transpose();
 }

@@ -11,6 +11,7 @@
 #include "graspsynth/geometry/stable_poses.hpp"
 #include "graspsynth/planner/grasp.hpp"
 #include "graspsynth/planner/hand.hpp"
+#include "graspsynth/planner/hand_loader.hpp"
 #include "graspsynth/io/grasps_file.hpp"
 #include "graspsynth/planner/planner.hpp"
 #include "graspsynth/quality/quality.hpp"
@@ -254,6 +255,116 @@ TEST(Hand, BadInputsNameTheProblem) {
 }
 
 // Hostile URDFs (../shared/reliability): one error line naming the element, never a crash.
+// The examples run from a fresh clone: no file under examples/ names ../shared, and the example
+// URDF hand (examples/hands/example_gripper.json: primitives and a mesh of its own) loads with
+// its files inside the repository and plans force-closure grasps on the bundled mug.
+TEST(Hand, ExamplesNeedNothingOutsideTheRepository) {
+  int files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(kSource + "/examples")) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    EXPECT_EQ(text.str().find("shared/"), std::string::npos) << e.path();
+    ++files;
+  }
+  EXPECT_GE(files, 8);
+  const planner::Hand hand = planner::loadHand(kSource + "/examples/hands/example_gripper.json");
+  EXPECT_EQ(hand.config().urdf_path.rfind(fs::weakly_canonical(kSource).string(), 0), 0u) << hand.config().urdf_path;
+  EXPECT_EQ(hand.rootLink(), "base_link");
+  // The TCP 8.5 cm above the palm (tcp_joint), the fingers' mesh pads 8 cm apart when open.
+  EXPECT_NEAR((hand.rootPose().translation() - Eigen::Vector3d(0, 0, -0.085)).norm(), 0.0, 1e-15);
+  const auto poses = hand.linkPoses(hand.openJoints());
+  const int left = hand.linkIndex("left_finger"), right = hand.linkIndex("right_finger");
+  ASSERT_EQ(hand.links()[left].shapes.size(), 1u);
+  const auto type = hand.links()[left].shapes[0].shape.type();
+  EXPECT_TRUE(type == geometry::Shape::Type::Mesh || type == geometry::Shape::Type::Convex);
+  EXPECT_NEAR(poses[left].translation().y() - poses[right].translation().y(), 0.08, 1e-15);
+  planner::PlanOptions options;
+  options.max_candidates = 400;
+  options.time_limit = 0;
+  options.num_grasps = 3;
+  const planner::PlanResult r = planner::planGrasps(hand, geometry::loadMesh(kSource + "/meshes/mug.obj"), options);
+  EXPECT_GE(r.grasps.size(), 1u);
+  for (const auto& c : r.grasps) EXPECT_TRUE(c.quality.force_closure);
+}
+
+// README's table of hand-config fields is the parser's: the same fields; a config without a
+// *required* field is refused naming it; giving a field its README default explicitly parses to
+// the same config as leaving it out (so the table's default is the code's).
+TEST(HandConfig, ReadmeTableIsTheParser) {
+  std::ifstream in(kSource + "/README.md");
+  std::string line;
+  bool inside = false;
+  std::vector<std::pair<std::string, std::string>> rows;  // field, required/default column
+  while (std::getline(in, line)) {
+    if (line == "<!-- hand-config-fields -->") inside = true;
+    else if (line == "<!-- /hand-config-fields -->") inside = false;
+    else if (inside && line.rfind("| `", 0) == 0) {
+      const std::size_t a = line.find('`') + 1, b = line.find('`', a);
+      const std::size_t c = line.find('|', b) + 1, d = line.find(" | ", c);
+      std::string dflt = line.substr(c, d - c);
+      dflt.erase(0, dflt.find_first_not_of(' '));
+      rows.emplace_back(line.substr(a, b - a), dflt);
+    }
+  }
+  std::vector<std::string> listed;
+  for (const auto& r : rows) listed.push_back(r.first);
+  std::vector<std::string> fields = planner::handConfigFields();
+  std::sort(listed.begin(), listed.end());
+  std::sort(fields.begin(), fields.end());
+  ASSERT_EQ(listed, fields);
+
+  const std::string urdf = writeText("table_hand.urdf", planner::builtinHandUrdf("parallel-jaw"));
+  const nlohmann::json minimal = {{"urdf", urdf},
+                                  {"root_link", "palm"},
+                                  {"actuated_joints", {{{"name", "left_finger_joint"}, {"open", 0.04}, {"closed", 0.0}}}},
+                                  {"contact_links", {"left_finger"}}};
+  auto parse = [&](const nlohmann::json& j) {
+    std::string xml;
+    std::map<std::string, std::string> packages;
+    return planner::parseHandConfig(j.dump(), tempDir(), "table.json", xml, packages);
+  };
+  // Every member of the parsed config, as text (doubles round-trip exactly).
+  auto text = [](const planner::HandConfig& c) {
+    std::ostringstream o;
+    o.precision(17);
+    o << c.name << "|" << c.root_link << "|" << c.urdf_path << "|" << c.tcp_link << "|" << c.X_tcplink_tcp.matrix()
+      << "|" << c.approach_axis.transpose() << "|" << c.closing_axis.transpose() << "|" << c.mu << "|" << c.max_width
+      << "|" << static_cast<int>(c.contact_model) << "|" << c.torsional_friction << "|" << c.grip_force << "|"
+      << c.antipodal << "|" << c.standoff_min << "|" << c.standoff_max << "|" << c.pregrasp_distance << "|"
+      << c.symmetry.axis.transpose() << "|" << c.symmetry.order;
+    for (const auto& a : c.actuated) o << "|" << a.name << " " << a.open << " " << a.closed;
+    for (const auto& l : c.contact_links) o << "|" << l;
+    for (const auto& d : c.mesh_dirs) o << "|" << d;
+    for (const auto& [k, v] : c.fixed_joints) o << "|" << k << "=" << v;
+    return o.str();
+  };
+  const std::string reference = text(parse(minimal));
+  int compared = 0;
+  for (const auto& [field, dflt] : rows) {
+    SCOPED_TRACE(field);
+    if (dflt == "required") {
+      ASSERT_TRUE(minimal.contains(field));
+      nlohmann::json without = minimal;
+      without.erase(field);
+      try {
+        parse(without);
+        ADD_FAILURE() << "no exception without " << field;
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(field + ": missing"), std::string::npos) << e.what();
+      }
+    } else if (dflt.size() > 2 && dflt.front() == '`' && dflt.back() == '`') {
+      EXPECT_FALSE(minimal.contains(field));
+      nlohmann::json with = minimal;
+      with[field] = nlohmann::json::parse(dflt.substr(1, dflt.size() - 2));
+      EXPECT_EQ(text(parse(with)), reference) << "README default " << dflt;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 15);
+}
+
 TEST(Hand, HostileUrdfsAreOneLineErrors) {
   const std::string rel = kSource + "/../shared/reliability";
   if (!fs::exists(rel)) GTEST_SKIP() << "../shared/reliability not found";

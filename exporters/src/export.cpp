@@ -2,6 +2,7 @@
 // strings double-quoted), GraspGen's JSON with nlohmann.
 #include "graspsynth/exporters/export.hpp"
 
+#include "acronym.hpp"
 #include "graspsynth/core/error.hpp"
 #include "graspsynth/geometry/mesh.hpp"
 #include "graspsynth/io/grasps_inputs.hpp"
@@ -17,7 +18,8 @@ struct FormatName {
   Format format;
   const char* name;
 };
-constexpr FormatName kFormats[] = {{Format::MoveIt, "moveit"}, {Format::Isaac, "isaac"}, {Format::GraspGen, "graspgen"}};
+constexpr FormatName kFormats[] = {
+    {Format::MoveIt, "moveit"}, {Format::Isaac, "isaac"}, {Format::GraspGen, "graspgen"}, {Format::Acronym, "acronym"}};
 
 // Shortest exact spelling, always a YAML float ("1.0", not the integer "1").
 std::string num(double v) {
@@ -201,6 +203,7 @@ std::string exportGrasps(const io::GraspsFile& file, const planner::Hand& hand, 
     case Format::MoveIt: return moveit(full, options);
     case Format::Isaac: return isaac(full, options);
     case Format::GraspGen: return graspgen(full);
+    case Format::Acronym: return acronym(full);
   }
   return "";
 }

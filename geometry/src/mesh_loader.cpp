@@ -97,10 +97,16 @@ enum class Reader { Obj, Stl, Ply, Off, Assimp };
 
 // By extension; files with another extension whose first bytes name one of the simple formats
 // go to that reader too.
-Reader readerFor(const std::string& path) {
+// The file's extension in lower case (".obj").
+std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+Reader readerFor(const std::string& path) {
+  const std::string ext = lowerExtension(path);
   if (ext == ".obj") return Reader::Obj;
   if (ext == ".stl") return Reader::Stl;
   if (ext == ".ply") return Reader::Ply;
@@ -215,7 +221,12 @@ void readWithAssimp(const std::string& path, double unit, Loaded& out,
         for (unsigned c = 0; c < node->mNumChildren; ++c)
           visit(node->mChildren[c], X, depth + 1);
       };
-  visit(scene->mRootNode, Eigen::Matrix4d::Identity(), 0);
+  // Assimp turns every COLLADA scene Y-up (it rotates a Z_UP or X_UP asset's root node); meshes
+  // here live in Z-up frames (URDF links, objects on a z-up table), so COLLADA's up axis is mapped
+  // to +z instead: a quarter turn about x after assimp's conversion (Y_UP y -> z; Z_UP unchanged).
+  Eigen::Matrix4d X_root = Eigen::Matrix4d::Identity();
+  if (lowerExtension(path) == ".dae") X_root.topLeftCorner<3, 3>() << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  visit(scene->mRootNode, X_root, 0);
   if (skipped_faces > 0) warn("skipped " + std::to_string(skipped_faces) + " non-triangle faces");
   for (unsigned i = 0; i < scene->mNumMeshes; ++i)
     if (!used[i]) warn("mesh " + std::to_string(i) + " is not referenced by any scene node; ignored");

@@ -23,7 +23,7 @@ using json::Field;
 
 constexpr double kPi = 3.14159265358979323846;
 
-const std::vector<std::string> kConfigFields = {
+const std::vector<std::string> kConfigFields = {  // README "Hand config fields" has one row each
     "name", "urdf", "package_dirs", "root_link", "tcp_link", "tcp_offset", "approach_axis",
     "closing_axis", "actuated_joints", "contact_links", "mu", "max_width", "contact_model",
     "torsional_friction", "antipodal", "standoff", "pregrasp_distance", "mesh_dirs",
@@ -79,6 +79,8 @@ std::string nonEmptyString(const Field& f) {
 }
 
 }  // namespace
+
+const std::vector<std::string>& handConfigFields() { return kConfigFields; }
 
 HandConfig parseHandConfig(const std::string& json_text, const std::string& base_dir,
                            const std::string& source, std::string& urdf_xml,

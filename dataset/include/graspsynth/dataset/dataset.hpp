@@ -132,14 +132,13 @@ std::string statusText(const Summary& summary);
 /// document. Deterministic: equal datasets give equal text whatever their sharding.
 std::string mergeJsonLines(const std::string& folder);
 
-/// Whether this build writes HDF5 (CMake option GRASPSYNTH_HDF5, on when libhdf5 is found).
-bool hdf5Supported();
 /// The merged dataset as an HDF5 file image in ACRONYM's layout, one group per finished result
 /// results/ID/HAND: object/file, object/units, object/scale (object/mass, object/density when
 /// given), grasps/transforms (N x 4 x 4, X_object_tcp, positives in rank order then negatives),
 /// grasps/status (N, CandidateStatus codes, names in its attribute), grasps/qualities/graspsynth/
 /// force_closure (N, 1 or 0: ACRONYM's flex/object_in_gripper), score and each metric (N, NaN where
-/// not computed); the dataset.json text in /dataset_json. Throws InputError without HDF5.
+/// not computed); the dataset.json text in /dataset_json. Throws InputError without HDF5
+/// (io::hdf5Supported()).
 std::string mergeHdf5(const std::string& folder);
 
 }  // namespace graspsynth::dataset

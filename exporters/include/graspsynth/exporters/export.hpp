@@ -10,6 +10,11 @@
 //             gripper's base link (the hand's root link, in its URDF frame: GraspGen's loader
 //             multiplies them by the gripper config's transform_offset_from_asset_to_graspgen_
 //             convention), grasps.object_in_gripper = true for every grasp of the file.
+//   acronym   HDF5 in ACRONYM's layout (NVlabs/acronym): object/file, object/scale (metres per
+//             file unit), object/mass, grasps/transforms N x 4 x 4 = the gripper frame in the
+//             object frame (origin at the root link, z = approach, x = closing axis: the Franka
+//             hand of ACRONYM's create_gripper_marker), grasps/qualities/graspsynth/*, and
+//             graspsynth/X_gripper_tcp. A binary image; InputError when built without HDF5.
 //
 // Frames: the grasps file's X_object_root (= X_object_tcp * hand.X_tcp_root, the hand's root link
 // in the object frame) and joint states (every moving joint of the hand, mimic joints included);
@@ -27,9 +32,9 @@
 
 namespace graspsynth::exporters {
 
-enum class Format { MoveIt, Isaac, GraspGen };
+enum class Format { MoveIt, Isaac, GraspGen, Acronym };
 
-/// "moveit", "isaac", "graspgen"; InputError (field `format`) naming the choices otherwise.
+/// "moveit", "isaac", "graspgen", "acronym"; InputError (field `format`) naming the choices otherwise.
 Format formatFromString(const std::string& name);
 /// The names formatFromString accepts, comma-separated.
 std::string formatNames();

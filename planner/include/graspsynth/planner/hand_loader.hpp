@@ -11,6 +11,9 @@
 
 namespace graspsynth::planner {
 
+/// The top-level fields a grasp config may have (any other is an error).
+const std::vector<std::string>& handConfigFields();
+
 /// Parses a grasp config JSON text (README "Hands" lists the fields). `base_dir` resolves
 /// relative paths; returns the config and fills urdf_xml (read from the config's "urdf" file;
 /// left as given when the config has no "urdf") and package_dirs. Throws InputError (context
