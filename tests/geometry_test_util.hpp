@@ -98,7 +98,8 @@ inline std::string binaryStl(const TriangleMesh& m, std::uint32_t claimed_facets
 }
 
 /// Writes `box` (closed, centred at 0) as OBJ, STL ascii and binary, PLY, OFF, glTF, GLB and
-/// COLLADA; the glTF, GLB and COLLADA place it under a node translated by (1, 2, 3).
+/// COLLADA (Z_UP, so its coordinates are the others': loadMesh maps COLLADA's up axis to +z);
+/// the glTF, GLB and COLLADA place it under a node translated by (1, 2, 3).
 /// Returns (file, expected centre of mass).
 inline std::vector<std::pair<std::string, Eigen::Vector3d>> writeBoxInAllFormats(
     const std::string& dir, const TriangleMesh& box) {
@@ -188,7 +189,7 @@ inline std::vector<std::pair<std::string, Eigen::Vector3d>> writeBoxInAllFormats
   dae.precision(17);
   dae << R"(<?xml version="1.0" encoding="utf-8"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
- <asset><unit name="meter" meter="1"/><up_axis>Y_UP</up_axis></asset>
+ <asset><unit name="meter" meter="1"/><up_axis>Z_UP</up_axis></asset>
  <library_geometries><geometry id="box-mesh"><mesh>
   <source id="box-pos"><float_array id="box-pos-array" count=")" << 3 * nv << "\">";
   for (Eigen::Index i = 0; i < nv; ++i) dae << box.vertices.col(i).transpose() << " ";
