@@ -23,7 +23,7 @@ using json::Field;
 
 constexpr double kPi = 3.14159265358979323846;
 
-const std::vector<std::string> kConfigFields = {
+const std::vector<std::string> kConfigFields = {  // README "Hand config fields" has one row each
     "name", "urdf", "package_dirs", "root_link", "tcp_link", "tcp_offset", "approach_axis",
     "closing_axis", "actuated_joints", "contact_links", "mu", "max_width", "contact_model",
     "torsional_friction", "antipodal", "standoff", "pregrasp_distance", "mesh_dirs",
@@ -80,6 +80,8 @@ std::string nonEmptyString(const Field& f) {
 
 }  // namespace
 
+const std::vector<std::string>& handConfigFields() { return kConfigFields; }
+
 HandConfig parseHandConfig(const std::string& json_text, const std::string& base_dir,
                            const std::string& source, std::string& urdf_xml,
                            std::map<std::string, std::string>& package_dirs) {
@@ -95,6 +97,7 @@ HandConfig parseHandConfig(const std::string& json_text, const std::string& base
         package_dirs[package] = resolved(dir.string(), base_dir);
     if (auto f = root.find("urdf")) {
       const std::string path = resolved(f->string(), base_dir);
+      c.urdf_path = fs::absolute(path).lexically_normal().string();
       urdf_xml = readFile(path, "urdf", "the URDF file");
       c.mesh_dirs.push_back(fs::absolute(path).lexically_normal().parent_path().string());
     } else if (urdf_xml.empty()) {
