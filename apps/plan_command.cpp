@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -281,6 +282,12 @@ int runPlan(const PlanCli& cli) {
     std::cerr << "graspsynth: note: --time-limit stopped the search after " << result.candidates_evaluated
               << " candidates; rerun with --max-candidates " << result.candidates_evaluated
               << " --time-limit 0 to reproduce this output exactly\n";
+  // The robust trials run after the search and are not cut by the time limit (cutting them
+  // would make the output depend on timing): say so when they cost more than a third of it.
+  if (options.time_limit > 0 && result.robust_time_s > options.time_limit / 3)
+    std::cerr << "graspsynth: note: the robust trials took " << std::fixed << std::setprecision(1)
+              << result.robust_time_s << " s after the search (" << options.robust_samples
+              << " per grasp; --robust-samples 0 skips them, --robust-samples N sets how many)\n";
   if (result.grasps.empty()) {
     std::cerr << "graspsynth: no grasp found: " << explainNoGrasp(result, hand, mesh, size_warning, options.time_limit) << "\n";
     return 3;

@@ -160,7 +160,7 @@ std::string resultDocument(const std::string& fingerprint, const ManifestEntry& 
       inputs.support_plane_from = "table below the object (up " + roundTrip(options->table_up->x()) + "," +
                                   roundTrip(options->table_up->y()) + "," + roundTrip(options->table_up->z()) + ")";
     io::GraspsFile file = io::fromPlan(hand, *options, *result, inputs);
-    file.run.time_s = file.run.setup_time_s = file.run.search_time_s = file.run.candidates_per_second = 0.0;
+    file.run.time_s = file.run.setup_time_s = file.run.search_time_s = file.run.robust_time_s = file.run.candidates_per_second = 0.0;
     file.run.first_force_closure_s.reset();
     file.run.threads = 1;  // the search does not depend on it (planner.hpp); a dataset's runs may differ
     doc["grasps_file"] = OrderedJson::parse(io::toJson(file));

@@ -297,6 +297,7 @@ GraspsFile fromPlan(const planner::Hand& hand, const planner::PlanOptions& optio
   run.time_s = r.time_s;
   run.setup_time_s = r.setup_time_s;
   run.search_time_s = r.search_time_s;
+  run.robust_time_s = r.robust_time_s;
   run.candidates_evaluated = r.candidates_evaluated;
   run.force_closure_candidates = r.force_closure_count;
   run.force_closure_rate = r.candidates_evaluated > 0 ? static_cast<double>(r.force_closure_count) /
@@ -418,6 +419,7 @@ std::string toJson(const GraspsFile& f) {
   run["time_s"] = r.time_s;
   run["setup_time_s"] = r.setup_time_s;
   run["search_time_s"] = r.search_time_s;
+  run["robust_time_s"] = r.robust_time_s;
   run["candidates_evaluated"] = r.candidates_evaluated;
   run["force_closure_candidates"] = r.force_closure_candidates;
   run["force_closure_rate"] = r.force_closure_rate;
@@ -597,6 +599,7 @@ GraspsFile readGraspsFile(const std::string& text, const std::string& source) {
     r.time_s = run.at("time_s").number();
     r.setup_time_s = run.at("setup_time_s").number();
     r.search_time_s = run.at("search_time_s").number();
+    if (const auto robust = run.find("robust_time_s")) r.robust_time_s = robust->number(0, 1e9);
     r.candidates_evaluated = static_cast<long>(run.at("candidates_evaluated").integer(0, planner::kMaxCandidatesLimit));
     r.force_closure_candidates = static_cast<long>(run.at("force_closure_candidates").integer(0, planner::kMaxCandidatesLimit));
     r.force_closure_rate = run.at("force_closure_rate").number(0, 1);

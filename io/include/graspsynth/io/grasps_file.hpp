@@ -101,6 +101,7 @@ struct RunInfo {
   std::vector<SceneInfo> scene;              ///< obstacle meshes
   std::optional<StablePoseInfo> stable_pose;
   double time_s = 0.0, setup_time_s = 0.0, search_time_s = 0.0;
+  double robust_time_s = 0.0;  ///< the robust trials after the search (not bounded by time_limit)
   long candidates_evaluated = 0, force_closure_candidates = 0;
   double force_closure_rate = 0.0, candidates_per_second = 0.0;
   std::optional<double> first_force_closure_s;
