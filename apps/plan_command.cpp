@@ -111,7 +111,7 @@ std::string explainNoGrasp(const planner::PlanResult& r, const planner::Hand& ha
   if (r.candidates_evaluated == 0) {  // setup alone spent the time limit
     char text[256];
     std::snprintf(text, sizeof text,
-                  "setup took %.2f s of the %.3g s time limit (mass properties, BVHs, surface pool) and no "
+                  "setup took %.2f s of the %.3g s time limit (mass properties, the object's tree, surface pool) and no "
                   "candidate was evaluated: raise --time-limit",
                   r.setup_time_s, time_limit);
     return text;

@@ -23,7 +23,7 @@ namespace graspsynth::planner {
 
 class GraspSearch {
  public:
-  /// Setup (timed as setup_time_s): mass properties, the object's BVHs, the evaluator, the
+  /// Setup (timed as setup_time_s): mass properties, the object's tree, the evaluator, the
   /// seeded surface pool and the OMPL space with its validity checker and motion validator.
   /// `options` must be valid (planGrasps validates them).
   GraspSearch(const Hand& hand, const geometry::TriangleMesh& mesh, const PlanOptions& options);

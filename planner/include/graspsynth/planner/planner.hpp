@@ -96,7 +96,7 @@ struct PlanResult {
   long candidates_evaluated = 0;
   long force_closure_count = 0;
   double time_s = 0.0;                  ///< whole call
-  double setup_time_s = 0.0;            ///< mass properties, BVHs, surface pool, OMPL space
+  double setup_time_s = 0.0;            ///< mass properties, the object's tree, surface pool, OMPL space
   double search_time_s = 0.0;           ///< candidate generation and evaluation only (wall)
   double first_force_closure_s = -1.0;  ///< wall time to the first force-closure candidate
   StopReason stop_reason = StopReason::MaxCandidates;
