@@ -39,34 +39,12 @@ std::string readInput(const std::string& path) {
   return content;
 }
 
-void setScoreMetric(planner::PlanOptions& options, const std::string& text) {
-  unsigned metric = 0;
-  try {
-    metric = quality::parseMetrics(text);
-  } catch (const InputError& e) {
-    throw e.renamed("--metric");
-  }
-  if ((metric & (metric - 1)) != 0)
-    throw InputError("--metric", "expected one metric name (e.g. epsilon_l1), got '" + text + "'");
-  options.evaluator.score_metric = static_cast<quality::Metric>(metric);
-  options.evaluator.metrics = quality::kForceClosure | metric;
-}
-
 void writeOutput(const std::string& path, const std::string& content) {
   if (path.empty() || path == "-") {
     writeStdout(content);
     return;
   }
   writeFileAtomic(path, content);
-}
-
-geometry::LoadOptions meshLoadOptions(const std::string& units, double scale) {
-  geometry::LoadOptions load;
-  load.units = geometry::unitsFromString(units);
-  if (!std::isfinite(scale) || !(scale > 0))
-    throw InputError("scale", "expected a finite number > 0, got " + roundTrip(scale));
-  load.scale = scale;
-  return load;
 }
 
 std::string sizeWarning(const geometry::TriangleMesh& mesh, const geometry::LoadOptions& load) {

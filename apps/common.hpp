@@ -29,10 +29,6 @@ int withFlagNames(const FlagNames& flags, const std::function<int()>& body);
 /// The error with its field replaced by the field's flag, when it has one (whatever its context).
 InputError withFlagName(const InputError& error, const FlagNames& flags);
 
-/// Mesh load options from the --units and --scale values (errors name the fields units and
-/// scale).
-geometry::LoadOptions meshLoadOptions(const std::string& units, double scale);
-
 /// Runs body; an InputError about the mesh itself (field "mesh", no context) becomes one naming
 /// the mesh file instead.
 template <class Body>
@@ -44,10 +40,6 @@ auto namingMeshFile(const std::string& file, Body&& body) {
     throw;
   }
 }
-/// Sets the ranking metric of `options` from a --metric value (one metric name; errors name
-/// --metric); the search computes force closure and that metric.
-void setScoreMetric(planner::PlanOptions& options, const std::string& text);
-
 /// Writes to stdout for "-" or an empty path, else writeFileAtomic.
 void writeOutput(const std::string& path, const std::string& content);
 

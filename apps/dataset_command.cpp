@@ -8,6 +8,7 @@
 #include "common.hpp"
 
 #include "graspsynth/dataset/dataset.hpp"
+#include "graspsynth/planner/plan_settings.hpp"
 #include "graspsynth/planner/grasp.hpp"
 
 #include <cstdio>
@@ -29,15 +30,17 @@ struct DatasetCli {
   std::string out;
   std::string shard;
   unsigned long long seed = 1;
-  int num_grasps = 10;
-  long max_candidates = 2000;
-  double time_limit = 0.0;  // none: a result must not depend on the machine's speed
-  int threads = 1;
   int negatives = 50;
-  std::string metric = "epsilon_l1";
-  int cone_edges = 8;
-  double min_distance = 0.01;
-  std::string support_plane;
+  // The plan's settings as plan takes them (seed and negatives are per result), with the
+  // dataset's defaults.
+  planner::PlanSettings plan = [] {
+    planner::PlanSettings s;
+    s.max_candidates = 2000;
+    s.time_limit = 0.0;  // none: a result must not depend on the machine's speed
+    s.metric = "epsilon_l1";
+    s.min_distance = 0.01;
+    return s;
+  }();
   bool no_progress = false;
   // merge / status
   std::string folder;
@@ -49,28 +52,16 @@ const FlagNames kDatasetFlags = {
     {"max_candidates", "--max-candidates"},  {"threads", "--threads"},
     {"min_pose_distance", "--min-distance"}, {"cone_edges", "--cone-edges"},
     {"support_plane", "--support-plane"},    {"hand", "--hand"},
-    {"shard", "--shard"},                    {"negative_samples", "--negatives"}};
+    {"shard", "--shard"},                    {"negative_samples", "--negatives"},
+    {"metric", "--metric"},                  {"score_metric", "--metric"}};
 
 int runDataset(const DatasetCli& cli) {
   dataset::DatasetOptions options;
   options.hands = cli.hands;
   options.seed = cli.seed;
   options.negative_samples = cli.negatives;
-  planner::PlanOptions& plan = options.plan;
-  plan.num_grasps = cli.num_grasps;
-  plan.max_candidates = cli.max_candidates;
-  plan.time_limit = cli.time_limit;
-  plan.threads = cli.threads;
-  plan.min_pose_distance = cli.min_distance;
-  plan.evaluator.cone_edges = cli.cone_edges;
-  setScoreMetric(plan, cli.metric);
-  if (cli.support_plane == "none") {  // no table (as plan --support-plane none)
-    plan.table_up.reset();
-    options.support_plane = cli.support_plane;
-  } else if (!cli.support_plane.empty()) {
-    plan.evaluator.support_plane = planner::parseSupportPlane(cli.support_plane);
-    options.support_plane = cli.support_plane;
-  }
+  options.plan = planner::planOptions(cli.plan);
+  if (!cli.plan.support_plane.empty()) options.support_plane = cli.plan.support_plane;
   dataset::Shard shard;
   if (!cli.shard.empty()) {
     shard = dataset::parseShard(cli.shard);
@@ -110,15 +101,15 @@ void addDatasetCommand(CLI::App& app, Runner& runner) {
   sub->add_option("--out", cli->out, "dataset folder (created; rerunning the same command resumes it)");
   sub->add_option("--shard", cli->shard, "I/N: every N-th object from the I-th (default: from SLURM_ARRAY_TASK_*, else 0/1)");
   sub->add_option("--seed", cli->seed, "dataset seed; each result's seed derives from it, the object id and the hand (default 1)");
-  sub->add_option("--num-grasps", cli->num_grasps, "grasps per object and hand (default 10)");
-  sub->add_option("--max-candidates", cli->max_candidates, "candidate budget per object and hand (default 2000)");
-  sub->add_option("--time-limit", cli->time_limit, "time cap per object in seconds, <= 0: none (default none; a cap makes results machine-dependent)");
-  sub->add_option("--threads", cli->threads, "worker threads per object (default 1; results do not depend on it)");
+  sub->add_option("--num-grasps", cli->plan.num_grasps, "grasps per object and hand (default 10)");
+  sub->add_option("--max-candidates", cli->plan.max_candidates, "candidate budget per object and hand (default 2000)");
+  sub->add_option("--time-limit", cli->plan.time_limit, "time cap per object in seconds, <= 0: none (default none; a cap makes results machine-dependent)");
+  sub->add_option("--threads", cli->plan.threads, "worker threads per object (default 1; results do not depend on it)");
   sub->add_option("--negatives", cli->negatives, "labelled rejected candidates kept per object and hand (default 50)");
-  sub->add_option("--metric", cli->metric, "ranking metric (default epsilon_l1)");
-  sub->add_option("--cone-edges", cli->cone_edges, "friction cone edges (default 8)");
-  sub->add_option("--min-distance", cli->min_distance, "minimum pose distance between output grasps (default 0.01)");
-  sub->add_option("--support-plane", cli->support_plane, "the plane the hand stays above: z=0, -z=0.2 or nx,ny,nz,d; none: no table (default: the table below each object, up z)");
+  sub->add_option("--metric", cli->plan.metric, "ranking metric (default epsilon_l1)");
+  sub->add_option("--cone-edges", cli->plan.cone_edges, "friction cone edges (default 8)");
+  sub->add_option("--min-distance", cli->plan.min_distance, "minimum pose distance between output grasps (default 0.01)");
+  sub->add_option("--support-plane", cli->plan.support_plane, "the plane the hand stays above: z=0, -z=0.2 or nx,ny,nz,d; none: no table (default: the table below each object, up z)");
   sub->add_flag("--no-progress", cli->no_progress, "no progress bar even on a terminal");
 
   CLI::App* merge = sub->add_subcommand("merge", "merge a dataset folder into one JSON Lines file; summary JSON on stdout");

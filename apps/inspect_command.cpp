@@ -34,7 +34,7 @@ OrderedJson toJson(const Eigen::Matrix3d& m) {
 }
 
 int runInspect(const InspectCommandOptions& cli) {
-  const g::LoadOptions load = meshLoadOptions(cli.units, cli.scale);
+  const g::LoadOptions load = g::loadOptions(cli.units, cli.scale);
   std::vector<std::string> warnings;
   const g::TriangleMesh mesh = g::loadMesh(cli.file, load, &warnings);
   const g::MeshTopology topo = g::analyzeTopology(mesh);

@@ -5,11 +5,10 @@
 #include "common.hpp"
 
 #include "graspsynth/core/convex_hull.hpp"
-#include "graspsynth/geometry/mass_properties.hpp"
 #include "graspsynth/geometry/mesh.hpp"
-#include "graspsynth/geometry/stable_poses.hpp"
 #include "graspsynth/planner/hand.hpp"
 #include "graspsynth/io/grasps_file.hpp"
+#include "graspsynth/planner/plan_settings.hpp"
 #include "graspsynth/planner/planner.hpp"
 #include "graspsynth/quality/quality.hpp"
 #include "graspsynth/viewer/page.hpp"
@@ -29,8 +28,8 @@
 namespace graspsynth::apps {
 namespace {
 
-constexpr int kNoStablePose = -1000000;
-
+// The flags of plan: the plan's settings (planner::PlanSettings: the defaults of the flags) and
+// what only the command has.
 struct PlanCli {
   std::string mesh;
   std::string hand = "parallel-jaw";
@@ -38,29 +37,11 @@ struct PlanCli {
   double scale = 1.0;
   std::string out;
   std::string format = "json";
-  // The best predictor of holding in MuJoCo (README "Ranking that means something").
-  std::string metric = "gravity_resistance";
-  std::string output_metrics;
-  std::string support_plane;  ///< empty: the table below the object along --up; "none": no plane
-  std::string up;             ///< empty: z
-  std::string approach_cone;
   std::vector<std::string> scene;
   std::string scene_units = "m";
-  int stable_pose = kNoStablePose;
   std::string view;  // --view FILE.html: the grasps page, written after the JSON
-  int num_grasps = 10;
-  // The candidate count is the default budget, so the same inputs and seed give the same
-  // grasps; the time limit is a safety cap (a run it stops is reproducible only through
-  // --max-candidates = candidates_evaluated, as stderr then says).
-  double time_limit = 30.0;
-  long max_candidates = 5000;
-  int threads = 1;
-  unsigned long long seed = 1;
-  int cone_edges = 8;
-  double min_distance = 0.025;
   bool no_progress = false;
-  std::optional<double> mass, density, grip_force;
-  int robust_samples = 25;
+  planner::PlanSettings plan;
 };
 
 // What a failed status means, for the exit-3 message.
@@ -165,51 +146,19 @@ std::string explainNoGrasp(const planner::PlanResult& r, const planner::Hand& ha
 }
 
 int runPlan(const PlanCli& cli) {
-  planner::PlanOptions options;
-  options.num_grasps = cli.num_grasps;
-  options.time_limit = cli.time_limit;
-  options.max_candidates = cli.max_candidates;
-  options.threads = cli.threads;
-  options.seed = cli.seed;
-  options.min_pose_distance = cli.min_distance;
-  options.evaluator.cone_edges = cli.cone_edges;
-  options.mass = cli.mass;
-  options.density = cli.density;
-  options.robust_samples = cli.robust_samples;
-  if (cli.grip_force) {
-    if (!(*cli.grip_force > 0 && *cli.grip_force <= 1e5))
-      throw InputError("--grip-force", roundTrip(*cli.grip_force) + " is invalid, expected a force in (0, 1e5] N");
-    options.evaluator.grip_force = *cli.grip_force;
-  }
-  setScoreMetric(options, cli.metric);
-  if (!cli.output_metrics.empty()) {
-    try {
-      options.output_metrics = quality::parseMetrics(cli.output_metrics);
-    } catch (const InputError& e) {
-      throw e.renamed("--output-metrics");
-    }
-  }
   if (cli.format != "json" && cli.format != "table")
     throw InputError("--format", "expected json or table, got '" + cli.format + "'");
-  io::PlanInputs info;
-  info.object_file = cli.mesh;
-  if (!cli.approach_cone.empty()) options.approach_cone = planner::parseApproachCone(cli.approach_cone);
-  std::optional<planner::SupportPlane> given_plane;
-  if (!cli.support_plane.empty() && cli.support_plane != "none")
-    given_plane = planner::parseSupportPlane(cli.support_plane);
-  const std::string up = cli.up.empty() ? "z" : cli.up;
-  const Eigen::Vector3d up_direction = planner::parseUp(up);
-  if (cli.stable_pose != kNoStablePose && cli.stable_pose < 0)
-    throw InputError("--stable-pose", std::to_string(cli.stable_pose) + " is invalid, expected a pose index >= 0");
+  planner::PlanOptions options = planner::planOptions(cli.plan);
   geometry::LoadOptions scene_load;
   try {
     scene_load.units = geometry::unitsFromString(cli.scene_units);
   } catch (const InputError& e) {
     throw e.renamed("--scene-units");
   }
-  planner::validate(options);
 
-  const geometry::LoadOptions load = meshLoadOptions(cli.units, cli.scale);
+  const geometry::LoadOptions load = geometry::loadOptions(cli.units, cli.scale);
+  io::PlanInputs info;
+  info.object_file = cli.mesh;
   info.units = geometry::toString(load.units);
   info.scale = cli.scale;
   const planner::Hand hand = planner::loadHand(cli.hand);
@@ -219,31 +168,12 @@ int runPlan(const PlanCli& cli) {
   for (const std::string& w : topologyWarnings(mesh)) printWarning(w + " (" + cli.mesh + ")");
 
   // The support plane: given, none, the resting face of a stable pose, or the table below.
-  Eigen::Isometry3d X_object_table = Eigen::Isometry3d::Identity();  // scene and cone frame
-  if (cli.stable_pose != kNoStablePose) {
-    const auto poses = geometry::stablePoses(mesh, geometry::computeMassProperties(mesh).center_of_mass);
-    if (cli.stable_pose >= static_cast<int>(poses.size()))
-      throw InputError("--stable-pose", std::to_string(cli.stable_pose) + " is out of range: " + cli.mesh + " has " +
-                                            std::to_string(poses.size()) + " stable poses (0.." +
-                                            std::to_string(poses.size() - 1) + ", see graspsynth stable-poses)");
-    const geometry::StablePose& pose = poses[static_cast<std::size_t>(cli.stable_pose)];
-    info.stable_pose = io::StablePoseInfo{cli.stable_pose, pose.probability, pose.X_table_object};
-    X_object_table = pose.X_table_object.inverse();
-    options.evaluator.support_plane = planner::SupportPlane{-pose.normal_object, -pose.offset};
-    info.support_plane_from = "resting face of stable pose " + std::to_string(cli.stable_pose);
-    options.table_up.reset();
-  } else {
-    options.table_up = up_direction;
-    info.support_plane_from = "table below the object (up " + up + ")";
-  }
-  if (cli.support_plane == "none") {
-    options.evaluator.support_plane.reset();
-    options.table_up.reset();
-  } else if (given_plane) {
-    options.evaluator.support_plane = given_plane;
-    info.support_plane_from = "given: " + cli.support_plane;
-  }
-  if (options.approach_cone) options.approach_cone->direction = X_object_table.linear() * options.approach_cone->direction;
+  const planner::PlanSupport support = planner::planSupport(cli.plan, mesh, cli.mesh, options);
+  info.support_plane_from = support.from;
+  if (support.stable_pose)
+    info.stable_pose = io::StablePoseInfo{*cli.plan.stable_pose, support.stable_pose->probability,
+                                          support.stable_pose->X_table_object};
+  const Eigen::Isometry3d& X_object_table = support.X_object_table;  // scene and cone frame
   viewer::PageOptions page;  // for --view: the scene as the grasps file records it
   for (const std::string& file : cli.scene) {
     geometry::TriangleMesh obstacle;
@@ -298,7 +228,9 @@ const FlagNames kPlanFlags = {
     {"scale", "--scale"},                   {"table_up", "--up"},
     {"approach_cone", "--approach-cone"},   {"obstacles", "--scene"},
     {"mass", "--mass"},                     {"density", "--density"},
-    {"robust_samples", "--robust-samples"}, {"grip_force", "--grip-force"}};
+    {"robust_samples", "--robust-samples"}, {"grip_force", "--grip-force"},
+    {"metric", "--metric"},                 {"output_metrics", "--output-metrics"},
+    {"stable_pose", "--stable-pose"}};
 
 }  // namespace
 
@@ -313,35 +245,35 @@ void addPlanCommand(CLI::App& app, Runner& runner) {
   sub->add_option("--scale", cli->scale, "extra uniform scale applied after --units (default 1)");
   sub->add_option("--out", cli->out, "output file, written atomically (default stdout)");
   sub->add_option("--format", cli->format, "json (default) or table");
-  sub->add_option("--metric", cli->metric, "ranking metric (default gravity_resistance; epsilon_l1, ... as in quality)");
-  sub->add_option("--output-metrics", cli->output_metrics,
+  sub->add_option("--metric", cli->plan.metric, "ranking metric (default gravity_resistance; epsilon_l1, ... as in quality)");
+  sub->add_option("--output-metrics", cli->plan.output_metrics,
                   "metrics reported per grasp (default all but volume_linf; 'all' for every one)");
-  sub->add_option("--num-grasps", cli->num_grasps, "grasps to output (default 10)");
-  sub->add_option("--time-limit", cli->time_limit, "safety cap on the search time in seconds, <= 0: none (default 30)");
-  sub->add_option("--max-candidates", cli->max_candidates, "candidate budget, the reproducible stop (default 5000)");
-  sub->add_option("--threads", cli->threads, "worker threads (default 1)");
-  sub->add_option("--seed", cli->seed, "random seed (default 1)");
-  sub->add_option("--cone-edges", cli->cone_edges, "friction cone edges (default 8)");
-  sub->add_option("--min-distance", cli->min_distance,
+  sub->add_option("--num-grasps", cli->plan.num_grasps, "grasps to output (default 10)");
+  sub->add_option("--time-limit", cli->plan.time_limit, "safety cap on the search time in seconds, <= 0: none (default 30)");
+  sub->add_option("--max-candidates", cli->plan.max_candidates, "candidate budget, the reproducible stop (default 5000)");
+  sub->add_option("--threads", cli->plan.threads, "worker threads (default 1)");
+  sub->add_option("--seed", cli->plan.seed, "random seed (default 1)");
+  sub->add_option("--cone-edges", cli->plan.cone_edges, "friction cone edges (default 8)");
+  sub->add_option("--min-distance", cli->plan.min_distance,
                   "output grasps differ by at least |dp| + 0.05 m/rad x angle, minimised over the "
                   "hand's symmetries (default 0.025: 1 cm and 15 degrees apart are one grasp); chooses among the grasps found, the search is the same");
-  sub->add_option("--support-plane", cli->support_plane,
+  sub->add_option("--support-plane", cli->plan.support_plane,
                   "keep the hand on the free side of a plane: z=0, -z=0.2 or nx,ny,nz,d; 'none': no "
                   "plane (default: the table below the object's lowest point along --up)");
-  auto* up = sub->add_option("--up", cli->up,
+  auto* up = sub->add_option("--up", cli->plan.up,
                   "the table's up direction in the mesh file: x, y, z (default), -x, -y, -z or nx,ny,nz");
-  sub->add_option("--stable-pose", cli->stable_pose,
+  sub->add_option("--stable-pose", cli->plan.stable_pose,
                   "plan for the object resting in this pose of 'graspsynth stable-poses' (0 = most likely); "
                   "--approach-cone and --scene are then in its table frame")
       ->excludes(up);
-  sub->add_option("--approach-cone", cli->approach_cone,
+  sub->add_option("--approach-cone", cli->plan.approach_cone,
                   "approach directions within DEG degrees of DX,DY,DZ, e.g. 0,0,-1:30 (top-down)");
   sub->add_option("--scene", cli->scene, "obstacle mesh in the object frame (repeatable)")->allow_extra_args(false);
   sub->add_option("--scene-units", cli->scene_units, "length unit of the --scene files: m (default), cm or mm");
-  sub->add_option("--mass", cli->mass, "object mass in kg (default: density x mesh volume)");
-  sub->add_option("--density", cli->density, "object density in kg/m^3 when no --mass (default 400)");
-  sub->add_option("--grip-force", cli->grip_force, "normal force per contact in N (default: the hand's grip_force)");
-  sub->add_option("--robust-samples", cli->robust_samples,
+  sub->add_option("--mass", cli->plan.mass, "object mass in kg (default: density x mesh volume)");
+  sub->add_option("--density", cli->plan.density, "object density in kg/m^3 when no --mass (default 400)");
+  sub->add_option("--grip-force", cli->plan.grip_force, "normal force per contact in N (default: the hand's grip_force)");
+  sub->add_option("--robust-samples", cli->plan.robust_samples,
                   "perturbed trials per output grasp for its robust quality, 0: none (default 25)");
   sub->add_option("--view", cli->view, "also write the grasps page (as graspsynth view) to this HTML file");
   sub->add_flag("--no-progress", cli->no_progress, "no progress bar even on a terminal");

@@ -37,7 +37,7 @@ int runStablePoses(const StablePosesCli& cli) {
     throw InputError("--format", "expected json or table, got '" + cli.format + "'");
   if (!(cli.min_probability >= 0 && cli.min_probability <= 1))
     throw InputError("--min-probability", roundTrip(cli.min_probability) + " is invalid, expected a value in [0, 1]");
-  const g::LoadOptions load = meshLoadOptions(cli.units, cli.scale);
+  const g::LoadOptions load = g::loadOptions(cli.units, cli.scale);
   const g::TriangleMesh mesh = g::loadMesh(cli.file, load);
   const std::string size = sizeWarning(mesh, load);
   if (!size.empty()) printWarning(size);

@@ -66,7 +66,7 @@ int runValidate(const ValidateCli& cli) {
   io::checkHandMatches(file, hand);
   const std::string& mesh_file = inputs.mesh;
   const geometry::LoadOptions load =
-      meshLoadOptions(cli.units.empty() ? file.object.units : cli.units, cli.scale > 0 ? cli.scale : file.object.scale);
+      geometry::loadOptions(cli.units.empty() ? file.object.units : cli.units, cli.scale > 0 ? cli.scale : file.object.scale);
   const geometry::TriangleMesh mesh = geometry::loadMesh(mesh_file, load);
   sim::ValidateOptions options;
   options.shake = !cli.no_shake;

@@ -10,6 +10,7 @@ graspsynth_add_library(planner
     src/grasp_sampler.cpp
     src/grasp_search.cpp
     src/planner.cpp
+    src/plan_settings.cpp
   PUBLIC graspsynth::geometry graspsynth::quality Eigen3::Eigen
   PRIVATE ${OMPL_LIBRARIES} urdfdom::urdfdom_model nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

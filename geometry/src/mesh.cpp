@@ -30,6 +30,15 @@ Units unitsFromString(const std::string& text) {
   throw InputError("units", "expected m, cm or mm, got '" + text + "'");
 }
 
+LoadOptions loadOptions(const std::string& units, double scale) {
+  LoadOptions load;
+  load.units = unitsFromString(units);
+  if (!std::isfinite(scale) || !(scale > 0))
+    throw InputError("scale", "expected a finite number > 0, got " + roundTrip(scale));
+  load.scale = scale;
+  return load;
+}
+
 std::string toString(Units units) {
   switch (units) {
     case Units::M: return "m";

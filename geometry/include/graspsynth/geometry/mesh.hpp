@@ -45,6 +45,10 @@ struct LoadOptions {
   double max_coordinate = kMaxCoordinate;
 };
 
+/// Load options from a unit name (m, cm, mm) and an extra scale (finite, > 0). Throws
+/// InputError naming the field units or scale.
+LoadOptions loadOptions(const std::string& units, double scale);
+
 /// Loads every mesh of the file's scene, applies the node transforms, triangulates, joins
 /// identical vertices, drops degenerate triangles (repeated vertex or zero area), and flips
 /// closed parts whose signed volume is negative so that normals point outward.
