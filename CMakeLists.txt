@@ -62,13 +62,25 @@ if(GRASPSYNTH_HDF5 AND NOT HDF5_FOUND)
 endif()
 
 # graspsynth_add_library(NAME SOURCES src... [PUBLIC deps...] [PRIVATE deps...]): the library
-# target of one room, graspsynth::NAME, with its public headers in NAME/include.
+# target of one room, graspsynth::NAME, with its public headers in NAME/include. The one place
+# that also installs it: `cmake --install` puts libgraspsynth_NAME.a and the room's headers under
+# the prefix and exports the target as graspsynth::NAME (find_package(graspsynth), README
+# "Installing the C++ library"). Position-independent, so that the Python module (a shared
+# object) can link the static libraries.
+include(GNUInstallDirs)
+set(GRASPSYNTH_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/graspsynth)
 function(graspsynth_add_library name)
   cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
   add_library(${name} ${L_SOURCES})
   add_library(graspsynth::${name} ALIAS ${name})
-  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-  target_link_libraries(${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} graspsynth_warnings)
+  set_target_properties(${name} PROPERTIES OUTPUT_NAME graspsynth_${name} EXPORT_NAME ${name}
+                                           POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} $<BUILD_INTERFACE:graspsynth_warnings>)
+  install(TARGETS ${name} EXPORT graspsynthTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
 add_subdirectory(core)
@@ -104,6 +116,19 @@ endif()
 add_subdirectory(dataset)
 add_subdirectory(apps)
 
+# The installed CMake package (README "Installing the C++ library"): every room's target, as
+# graspsynth_add_library exported it, plus graspsynthConfig.cmake with its dependencies.
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/graspsynthConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/graspsynthConfig.cmake
+  INSTALL_DESTINATION ${GRASPSYNTH_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/graspsynthConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(EXPORT graspsynthTargets NAMESPACE graspsynth:: DESTINATION ${GRASPSYNTH_INSTALL_CMAKEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/graspsynthConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/graspsynthConfigVersion.cmake
+        DESTINATION ${GRASPSYNTH_INSTALL_CMAKEDIR})
+
 if(GRASPSYNTH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -113,6 +138,36 @@ endif()
 # GRASPSYNTH_FUZZ.
 if(GRASPSYNTH_BUILD_TESTS OR GRASPSYNTH_FUZZ)
   add_subdirectory(fuzz)
+endif()
+# The Python module `graspsynth` (python/, pybind11): on when pybind11 and Python's development
+# files are found. Debian's /usr/bin/python3 is preferred (its numpy and pybind11); set
+# Python_EXECUTABLE for another interpreter (pip install . does).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+# Not in sanitizer or fuzz builds: an instrumented extension does not load into an
+# uninstrumented interpreter.
+if(Python_FOUND AND pybind11_FOUND AND NOT GRASPSYNTH_SANITIZE AND NOT GRASPSYNTH_FUZZ)
+  set(GRASPSYNTH_PYTHON_FOUND ON)
+else()
+  set(GRASPSYNTH_PYTHON_FOUND OFF)
+endif()
+option(GRASPSYNTH_WITH_PYTHON "Build the Python module graspsynth into build/python (pybind11-dev, python3-dev)"
+       ${GRASPSYNTH_PYTHON_FOUND})
+if(GRASPSYNTH_WITH_PYTHON)
+  if(NOT GRASPSYNTH_PYTHON_FOUND)
+    message(FATAL_ERROR "GRASPSYNTH_WITH_PYTHON is ON but pybind11 or Python's development files were not found "
+                        "(apt-get install pybind11-dev python3-dev), or this is a sanitizer or fuzz build")
+  endif()
+  add_subdirectory(python)
+  message(STATUS "graspsynth: Python module with ${Python_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
+else()
+  message(STATUS "graspsynth: without the Python module (GRASPSYNTH_WITH_PYTHON off)")
 endif()
 if(GRASPSYNTH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

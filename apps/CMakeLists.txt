@@ -23,6 +23,7 @@ if(GRASPSYNTH_WITH_MUJOCO)
 endif()
 
 target_compile_definitions(graspsynth PRIVATE GRASPSYNTH_VERSION="${PROJECT_VERSION}")
+install(TARGETS graspsynth RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Writes the bundled meshes/ (see apps/make_meshes.cpp).
 add_executable(make_meshes make_meshes.cpp)

@@ -9,4 +9,11 @@ graspsynth_add_library(dataset
     src/dataset.cpp
     $<IF:$<BOOL:${GRASPSYNTH_HDF5}>,src/hdf5.cpp,src/no_hdf5.cpp>
   PUBLIC graspsynth::io graspsynth::planner graspsynth::core
-  PRIVATE graspsynth::bench graspsynth::geometry $<$<BOOL:${GRASPSYNTH_HDF5}>:hdf5::hdf5>)
+  PRIVATE graspsynth::bench graspsynth::geometry)
+# HDF5 by its library files and include folder rather than FindHDF5's hdf5::hdf5 target, so that
+# the installed package (find_package(graspsynth)) links it without FindHDF5 (which needs C).
+if(GRASPSYNTH_HDF5)
+  target_link_libraries(dataset PRIVATE ${HDF5_C_LIBRARIES})
+  target_include_directories(dataset SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_compile_definitions(dataset PRIVATE ${HDF5_C_DEFINITIONS})
+endif()

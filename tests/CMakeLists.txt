@@ -69,3 +69,13 @@ if(GRASPSYNTH_HDF5)  # reads the merged .h5 back
   target_link_libraries(test_dataset PRIVATE hdf5::hdf5)
   target_compile_definitions(test_dataset PRIVATE GRASPSYNTH_TEST_HDF5=1)
 endif()
+
+# The installed package as a user sees it: `cmake --install` into a temporary prefix, then the
+# consumer project of consumer/ configured with find_package(graspsynth), built and run (one
+# small executable). Not in sanitizer or fuzz builds: the consumer is built without their flags.
+if(NOT GRASPSYNTH_SANITIZE AND NOT GRASPSYNTH_FUZZ)
+add_test(NAME cmake_package
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
+          -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+endif()
