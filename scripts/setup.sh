@@ -15,6 +15,7 @@ PACKAGES=(
   libmujoco-dev
   libjs-three chromium zlib1g-dev libhdf5-dev
   python3 python3-yaml python3-numpy
+  python3-dev python3-pytest pybind11-dev python3-pybind11 python3-setuptools python3-pip python3-venv
 )
 [ "${1:-}" = "--fuzz" ] && PACKAGES+=(clang-16 libclang-rt-16-dev)
 
