@@ -9,5 +9,11 @@ graspsynth_add_library(io
     src/grasps_inputs.cpp
     src/quality_input.cpp
     $<IF:$<BOOL:${GRASPSYNTH_HDF5}>,src/hdf5.cpp,src/no_hdf5.cpp>
-  PUBLIC graspsynth::planner graspsynth::quality graspsynth::core
-  PRIVATE $<$<BOOL:${GRASPSYNTH_HDF5}>:hdf5::hdf5>)
+  PUBLIC graspsynth::planner graspsynth::quality graspsynth::core)
+# HDF5 by its library files and include folder rather than FindHDF5's hdf5::hdf5 target, so that
+# the installed package (find_package(graspsynth)) links it without FindHDF5 (which needs C).
+if(GRASPSYNTH_HDF5)
+  target_link_libraries(io PRIVATE ${HDF5_C_LIBRARIES})
+  target_include_directories(io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_compile_definitions(io PRIVATE ${HDF5_C_DEFINITIONS})
+endif()
