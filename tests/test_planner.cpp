@@ -289,6 +289,38 @@ TEST(Hand, ExamplesNeedNothingOutsideTheRepository) {
   for (const auto& c : r.grasps) EXPECT_TRUE(c.quality.force_closure);
 }
 
+// When no output grasp holds the object's weight in every orientation (gravity_margin < 1 for
+// all), the plan says so, with the best margin; an object light enough for the same grasps gets
+// no such note. The same search (seed, candidates) with only the mass changed.
+TEST(Planner, SaysWhenNoGraspHoldsTheWeight) {
+  const Hand hand = planner::loadHand("parallel-jaw");
+  const geometry::TriangleMesh mug = geometry::loadMesh(kSource + "/meshes/mug.obj");
+  planner::PlanOptions options;
+  options.max_candidates = 300;
+  options.time_limit = 0;
+  options.num_grasps = 3;
+  options.robust_samples = 0;
+  auto weakNote = [](const planner::PlanResult& r) {
+    for (const std::string& n : r.notes)
+      if (n.find("no output grasp holds the object's weight") != std::string::npos) return n;
+    return std::string();
+  };
+  options.mass = 0.01;
+  const planner::PlanResult light = planner::planGrasps(hand, mug, options);
+  ASSERT_FALSE(light.grasps.empty());
+  double best = 0;
+  for (const auto& g : light.grasps) best = std::max(best, g.gravity_margin);
+  ASSERT_GE(best, 1.0);
+  EXPECT_EQ(weakNote(light), "");
+  // A mass that puts the best margin at 0.5.
+  options.mass = 0.01 * best / 0.5;
+  const planner::PlanResult heavy = planner::planGrasps(hand, mug, options);
+  ASSERT_EQ(heavy.grasps.size(), light.grasps.size());
+  const std::string note = weakNote(heavy);
+  EXPECT_NE(note.find("the best gravity_margin is 0.50"), std::string::npos) << note;
+  EXPECT_NE(note.find("grip_force 70 N"), std::string::npos) << note;
+}
+
 // README's table of hand-config fields is the parser's: the same fields; a config without a
 // *required* field is refused naming it; giving a field its README default explicitly parses to
 // the same config as leaving it out (so the table's default is the code's).

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <functional>
 #include <thread>
@@ -416,6 +417,21 @@ PlanResult GraspSearch::finish() {
         std::to_string(too_close) + " were within min_pose_distance (" + roundTrip(options_.min_pose_distance) +
         " m) of a better grasp, " + std::to_string(result_.approach_rejected) + " had a blocked approach, " +
         std::to_string(result_.retreat_rejected) + " a blocked retreat");
+  // Say when, by the contact model, no output grasp holds the object's weight in every
+  // orientation (gravity_margin < 1 for all): ranked first is then only the least weak.
+  const GraspCandidate* strongest = nullptr;
+  for (const GraspCandidate& g : result_.grasps)
+    if ((g.quality.computed & quality::kGravityResistance) && (!strongest || g.gravity_margin > strongest->gravity_margin))
+      strongest = &g;
+  if (strongest && result_.mass > 0 && strongest->gravity_margin < 1.0) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "no output grasp holds the object's weight in every orientation: the best gravity_margin is %.2f "
+                  "(payload %.3g kg, object %.3g kg at grip_force %.3g N per contact); a larger grip_force, "
+                  "a lighter object or contacts nearer the centre of mass would raise it",
+                  strongest->gravity_margin, strongest->payload_kg, result_.mass, result_.grip_force);
+    result_.notes.push_back(text);
+  }
   result_.time_s = elapsed();
   return std::move(result_);
 }
