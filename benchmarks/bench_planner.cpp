@@ -4,7 +4,7 @@
 // 1. rate/<hand>/<object>/threads:<T>/rep:<R>: planGrasps on the ~15.7k-triangle scans
 //    (textured_simple_reoriented.obj of 006_mustard_bottle, 005_tomato_soup_can,
 //    035_power_drill) with time_limit 0, a fixed candidate budget (parallel-jaw 20000,
-//    three-finger 256), num_grasps 10, seed 1. Rate = candidates_evaluated / search_time_s
+//    three-finger 256, the Franka hand a tenth of the jaw's, Allegro 256), num_grasps 10, seed 1. Rate = candidates_evaluated / search_time_s
 //    (setup: mass properties, BVHs, surface pool and OMPL space, is left out and reported apart).
 //    The three-finger hand closes three revolute fingers by conservative advancement, about
 //    100 candidates/s on these scans, so 4000 candidates would take ~40 s per run: its default
@@ -58,6 +58,7 @@
 #include "graspsynth/geometry/sampling.hpp"
 #include "graspsynth/planner/grasp.hpp"
 #include "graspsynth/planner/hand.hpp"
+#include "graspsynth/planner/hand_loader.hpp"
 #include "graspsynth/planner/planner.hpp"
 
 #include <benchmark/benchmark.h>
@@ -70,7 +71,9 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -94,6 +97,11 @@ struct Settings {
 Settings settings;
 
 const std::vector<std::string> kHands = {"parallel-jaw", "three-finger"};
+// Mesh hands (tests/hands configs on ../shared/hands, when present): as configured (hull proxies
+// of the mesh links in the search) and, on the first rate object, with "collision_proxy": "none"
+// (the meshes throughout: the reference of the same run).
+const std::vector<std::string> kMeshHands = {"franka", "allegro"};
+constexpr const char* kMeshReference = "-mesh";
 const std::vector<std::string> kRateObjects = {"006_mustard_bottle", "005_tomato_soup_can",
                                                "035_power_drill"};
 constexpr const char* kScan = "textured_simple_reoriented.obj";
@@ -101,11 +109,41 @@ constexpr std::uint64_t kSeed = 1;
 
 std::string ycbRoot() { return std::string(GRASPSYNTH_SOURCE_DIR) + "/../shared/meshes/ycb-like"; }
 
+std::string meshHandConfig(const std::string& name) {
+  const std::string base = name.substr(0, name.find('-'));
+  return std::string(GRASPSYNTH_SOURCE_DIR) + "/tests/hands/" + base + "_hand.json";
+}
+bool isMeshHand(const std::string& name) { return name != "parallel-jaw" && name != "three-finger"; }
+bool meshHandPresent(const std::string& name) {
+  if (!isMeshHand(name)) return true;
+  const std::string root = std::string(GRASPSYNTH_SOURCE_DIR) + "/../shared/hands/";
+  return fs::exists(root + (name.rfind("franka", 0) == 0 ? "franka_panda_hand" : "allegro_hand"));
+}
+
+// A built-in hand by name; "franka", "allegro": the tests/hands configs; NAME-mesh: the same
+// with collision_proxy "none".
 const gp::Hand& hand(const std::string& name) {
   static std::map<std::string, gp::Hand> cache;
   auto it = cache.find(name);
-  if (it == cache.end()) it = cache.emplace(name, gp::loadHand(name)).first;
-  return it->second;
+  if (it != cache.end()) return it->second;
+  if (!isMeshHand(name)) return cache.emplace(name, gp::loadHand(name)).first->second;
+  const std::string path = meshHandConfig(name);
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string dir = fs::path(path).parent_path().string();
+  std::string urdf;
+  std::map<std::string, std::string> packages;
+  gp::HandConfig config = gp::parseHandConfig(text.str(), dir, path, urdf, packages);
+  if (name.find(kMeshReference) != std::string::npos) config.collision_proxy = gp::CollisionProxy::None;
+  return cache.emplace(name, gp::loadHandFromUrdf(urdf, config, packages, dir, path)).first->second;
+}
+
+// Rate budgets: the jaw's, a tenth of it for the Franka hand, the three-finger budget otherwise.
+long rateBudget(const std::string& hand_name) {
+  if (hand_name == "parallel-jaw") return settings.jaw_candidates;
+  if (hand_name.rfind("franka", 0) == 0) return std::max(1L, settings.jaw_candidates / 10);
+  return settings.other_candidates;
 }
 
 const g::TriangleMesh& mesh(const std::string& path, g::Units units) {
@@ -154,7 +192,7 @@ void registerRate(const std::string& object, const std::string& hand_name, int t
     const g::TriangleMesh& m = mesh(path, g::Units::M);
     gp::PlanOptions o;
     o.time_limit = 0;
-    o.max_candidates = hand_name == "parallel-jaw" ? settings.jaw_candidates : settings.other_candidates;
+    o.max_candidates = rateBudget(hand_name);
     o.num_grasps = 10;
     o.threads = threads;
     o.seed = kSeed;
@@ -211,6 +249,7 @@ void registerFirst(const gb::BenchMesh& bm, const std::string& set, const std::s
       FirstSample s;
       s.object = bm.name;
       for (long budget : settings.first_budgets) {
+        if (isMeshHand(hand_name) && budget > 512 && budget != settings.first_budgets.front()) break;  // ~100 cand/s
         o.max_candidates = budget;
         s.budget = budget;
         const gp::PlanResult r = gp::planGrasps(h, m, o);
@@ -366,15 +405,25 @@ void registerAll() {
   for (const std::string& hn : kHands)
     for (const std::string& object : kRateObjects)
       if (fs::exists(ycbRoot() + "/" + object + "/" + kScan)) registerRobust(object, hn);
+  std::vector<std::pair<std::string, std::string>> rates;  // (hand, object)
   for (const std::string& hn : kHands)
-    for (const std::string& object : kRateObjects) {
-      if (!fs::exists(ycbRoot() + "/" + object + "/" + kScan)) {
-        std::fprintf(stderr, "bench_planner: %s/%s/%s missing, skipped\n", ycbRoot().c_str(), object.c_str(), kScan);
-        continue;
-      }
-      for (int rep = 0; rep < settings.reps; ++rep)
-        for (int threads : {1, 2}) registerRate(object, hn, threads, rep);
+    for (const std::string& object : kRateObjects) rates.push_back({hn, object});
+  for (const std::string& hn : kMeshHands) {
+    if (!meshHandPresent(hn)) {
+      std::fprintf(stderr, "bench_planner: %s (../shared/hands) missing, skipped\n", meshHandConfig(hn).c_str());
+      continue;
     }
+    for (const std::string& object : kRateObjects) rates.push_back({hn, object});
+    rates.push_back({hn + kMeshReference, kRateObjects.front()});
+  }
+  for (const auto& [hn, object] : rates) {
+    if (!fs::exists(ycbRoot() + "/" + object + "/" + kScan)) {
+      std::fprintf(stderr, "bench_planner: %s/%s/%s missing, skipped\n", ycbRoot().c_str(), object.c_str(), kScan);
+      continue;
+    }
+    for (int rep = 0; rep < settings.reps; ++rep)
+      for (int threads : {1, 2}) registerRate(object, hn, threads, rep);
+  }
   const std::vector<gb::BenchMesh> collected = gb::collectMeshes(ycbRoot(), "m,025_mug=cm");
   std::vector<gb::BenchMesh> scans;
   for (const auto& bm : collected) {
@@ -385,6 +434,9 @@ void registerAll() {
     for (const auto& bm : collected) registerFirst(bm, "collector", hn);
     for (const auto& bm : scans) registerFirst(bm, "scan", hn);
   }
+  for (const std::string& hn : kMeshHands)
+    if (meshHandPresent(hn))
+      for (const auto& bm : scans) registerFirst(bm, "scan", hn);
 }
 
 void printSummary() {
@@ -419,6 +471,25 @@ void printSummary() {
                   key.first.c_str(), key.second.c_str(), ref.candidates, s1.size(), s2.size(),
                   med(s1.empty() ? s2 : s1, &RateSample::setup_s), r1, r2, r2 / r1, med(s1, &RateSample::wall_s), w2,
                   med(s1, &RateSample::cpu_s), c2, c2 / w2, same ? "yes" : "NO");
+    }
+    // Mesh hands against the parallel jaw on the same scans, and their proxies against the meshes.
+    auto rate1 = [&](const std::string& object, const std::string& hn) {
+      const auto it = rate_samples.find({object, hn});
+      if (it == rate_samples.end() || it->second[1].empty()) return -1.0;
+      std::vector<double> x;
+      for (const auto& s : it->second[1]) x.push_back(s.rate);
+      return median(x);
+    };
+    for (const std::string& hn : kMeshHands) {
+      for (const std::string& object : kRateObjects) {
+        const double r = rate1(object, hn), jaw = rate1(object, "parallel-jaw");
+        if (r > 0 && jaw > 0)
+          std::printf("%s on %s: %.1f %% of the parallel jaw's cand/s (1 thread)\n", hn.c_str(), object.c_str(), 100 * r / jaw);
+      }
+      const double r = rate1(kRateObjects.front(), hn), ref = rate1(kRateObjects.front(), hn + kMeshReference);
+      if (r > 0 && ref > 0)
+        std::printf("%s on %s: hull proxies %.2fx the cand/s of the meshes throughout (collision_proxy none)\n", hn.c_str(),
+                    kRateObjects.front().c_str(), r / ref);
     }
     std::printf("(cand/s = candidates_evaluated / search_time_s; wall, CPU = whole planGrasps call [s], CPU of all\n"
                 " threads; CPU/wall2 = cores the 2-thread runs got: well below 2 means other load took a core)\n");

@@ -735,6 +735,108 @@ TEST(Plan, AllegroHandFindsGrasps) {
   checkGrasps(hand, mesh, result, options);
 }
 
+namespace {
+
+// A shared-hand config from tests/hands with its paths made absolute and `collision_proxy` set,
+// written to the test folder.
+std::string handConfigWithProxy(const std::string& config, const std::string& proxy) {
+  std::ifstream in(config);
+  nlohmann::json j = nlohmann::json::parse(in);
+  const fs::path dir = fs::path(config).parent_path();
+  auto absolute = [&](const std::string& p) { return fs::weakly_canonical(dir / p).string(); };
+  j["urdf"] = absolute(j["urdf"].get<std::string>());
+  if (j.contains("package_dirs"))
+    for (auto& [k, v] : j["package_dirs"].items()) v = absolute(v.get<std::string>());
+  if (j.contains("mesh_dirs"))
+    for (auto& v : j["mesh_dirs"]) v = absolute(v.get<std::string>());
+  j["collision_proxy"] = proxy;
+  return writeText(fs::path(config).stem().string() + "_" + proxy + ".json", j.dump(2));
+}
+
+}  // namespace
+
+// Every proxy contains its mesh: its support function is at least the mesh's in 400 seeded
+// random directions (for convex proxies that is containment of the mesh's hull), for each link
+// of the Franka and Allegro hands; "none" keeps the meshes.
+TEST(Hand, MeshProxiesContainTheirMeshes) {
+  if (!fs::exists(kFrankaUrdf) || !fs::exists(kAllegroUrdf)) GTEST_SKIP() << "shared hands not present";
+  Rng rng(5);
+  std::vector<Eigen::Vector3d> dirs;
+  for (int k = 0; k < 400; ++k) dirs.push_back(Eigen::Vector3d(rng.gaussian(), rng.gaussian(), rng.gaussian()).normalized());
+  for (const std::string& config : {kFranka, kAllegro})
+    for (const std::string proxy : {"hull", "none"}) {
+      const Hand hand = planner::loadHand(handConfigWithProxy(config, proxy));
+      EXPECT_EQ(planner::toString(hand.config().collision_proxy), proxy);
+      EXPECT_EQ(hand.hasProxies(), proxy != "none") << config;
+      int meshes = 0;
+      for (const planner::HandLink& link : hand.links()) {
+        ASSERT_EQ(link.search_shapes.size(), link.shapes.size()) << link.name;
+        for (size_t k = 0; k < link.shapes.size(); ++k) {
+          const planner::LinkShape& exact = link.shapes[k];
+          const planner::LinkShape& search = link.search_shapes[k];
+          if (exact.shape.type() != geometry::Shape::Type::Mesh) continue;
+          ++meshes;
+          const auto expected = proxy == "hull" ? geometry::Shape::Type::Convex : geometry::Shape::Type::Mesh;
+          EXPECT_EQ(search.shape.type(), expected) << link.name;
+          const Eigen::Matrix3Xd V = exact.X_link_shape * exact.shape.triangleMesh()->vertices;
+          for (const Eigen::Vector3d& d : dirs)
+            ASSERT_GE(geometry::support(search.shape, search.X_link_shape, d), (d.transpose() * V).maxCoeff() - 1e-9)
+                << link.name << " (" << proxy << ") along " << d.transpose();
+        }
+      }
+      EXPECT_GE(meshes, 3) << config;
+    }
+  try {
+    planner::loadHand(handConfigWithProxy(kFranka, "spheres"));
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("collision_proxy: 'spheres' is unknown, expected \"hull\" or \"none\""),
+              std::string::npos) << e.what();
+  }
+}
+
+// The search closes proxies; what a plan returns is the meshes' own grasp: closing the meshes
+// again from a returned pose gives its contacts (within 0.1 mm: the jaw re-centres, and a mesh
+// finger's sweep stops within its tolerance) and force closure, and the hulls, closed at that
+// pose, give the same contacts within the contact tolerance. Franka hand, on the table.
+TEST(Plan, MeshHandGraspsAreClosedOnTheMeshes) {
+  if (!fs::exists(kFrankaUrdf)) GTEST_SKIP() << "shared Franka hand not present";
+  const auto mesh = bundled("mug.obj");
+  const Scene scene(mesh);
+  {
+    const std::string proxy = "hull";  // the default
+    const Hand hand = planner::loadHand(kFranka);
+    ASSERT_TRUE(hand.hasProxies());
+    auto options = quickOptions(1000);
+    options.num_grasps = 10;
+    const auto result = planner::planGrasps(hand, mesh, options);
+    ASSERT_GE(result.grasps.size(), 3u) << proxy;
+    checkGrasps(hand, mesh, result, options);
+    planner::EvaluatorOptions eo = options.evaluator;
+    eo.support_plane = result.support_plane;
+    eo.exact_shapes = true;
+    const planner::GraspEvaluator exact(hand, scene.object, scene.mass.center_of_mass, scene.mass.max_radius, eo);
+    eo.exact_shapes = false;
+    const planner::GraspEvaluator fast(hand, scene.object, scene.mass.center_of_mass, scene.mass.max_radius, eo);
+    int agree = 0;
+    for (const auto& g : result.grasps) {
+      const auto e = exact.evaluate(g.X_object_tcp, true);
+      ASSERT_TRUE(e.forceClosure()) << proxy;
+      ASSERT_EQ(e.contacts.size(), g.contacts.size()) << proxy;
+      for (size_t i = 0; i < g.contacts.size(); ++i)
+        EXPECT_LE((e.contacts[i].point - g.contacts[i].point).norm(), 1e-4) << proxy;
+      const auto f = fast.evaluate(g.X_object_tcp, true);
+      bool same = f.forceClosure() && f.contacts.size() == g.contacts.size();
+      for (size_t i = 0; same && i < g.contacts.size(); ++i)
+        same = (f.contacts[i].point - g.contacts[i].point).norm() <= options.evaluator.contact_tolerance;
+      agree += same;
+    }
+    std::printf("%s proxies: %d of %zu returned grasps closed on the proxies give the same contacts (1 mm)\n",
+                proxy.c_str(), agree, result.grasps.size());
+    EXPECT_GE(agree, static_cast<int>(result.grasps.size()) * 8 / 10) << proxy;
+  }
+}
+
 TEST(Plan, SupportPlaneKeepsHandAbove) {
   const Hand hand = planner::loadHand("parallel-jaw");
   const auto mesh = bundled("bottle.obj");  // base on z = 0

@@ -308,6 +308,7 @@ GraspsFile fromPlan(const planner::Hand& hand, const planner::PlanOptions& optio
   run.stop_reason = r.stop_reason;
   run.approach_rejected = r.approach_rejected;
   run.retreat_rejected = r.retreat_rejected;
+  run.exact_rejected = r.exact_rejected;
   run.status_counts = r.status_counts;
   run.notes = r.notes;
 
@@ -428,6 +429,7 @@ std::string toJson(const GraspsFile& f) {
   run["stop_reason"] = planner::toString(r.stop_reason);
   run["approach_rejected"] = r.approach_rejected;
   run["retreat_rejected"] = r.retreat_rejected;
+  run["exact_rejected"] = r.exact_rejected;
   OrderedJson counts = OrderedJson::object();
   for (planner::CandidateStatus s : planner::allCandidateStatuses())
     if (r.status_counts[s] > 0) counts[planner::toString(s)] = r.status_counts[s];
@@ -611,6 +613,7 @@ GraspsFile readGraspsFile(const std::string& text, const std::string& source) {
     else run.at("stop_reason").fail("\"" + stop + "\" is unknown, expected max_candidates or time_limit");
     r.approach_rejected = static_cast<long>(run.at("approach_rejected").integer(0, planner::kMaxCandidatesLimit));
     if (const auto v = run.find("retreat_rejected")) r.retreat_rejected = static_cast<long>(v->integer(0, planner::kMaxCandidatesLimit));
+    if (const auto v = run.find("exact_rejected")) r.exact_rejected = static_cast<long>(v->integer(0, planner::kMaxCandidatesLimit));
     r.status_counts = readCounts(run.at("status_counts"));
     if (const auto notes = run.find("notes"))
       for (std::size_t i = 0; i < notes->size(); ++i) r.notes.push_back((*notes)[i].string());

@@ -235,8 +235,9 @@ bool isAncestorJoint(const Hand& hand, int joint, int link) {
 // of revolute joints in between: the chain of joint offsets plus the link's shape extents.
 double linkRadius(const Hand& hand, int j, int l) {
   double r = 0.0;
-  for (const LinkShape& s : hand.links()[l].shapes)
-    r = std::max(r, s.X_link_shape.translation().norm() + s.shape.boundingRadius());
+  for (const auto* shapes : {&hand.links()[l].shapes, &hand.links()[l].search_shapes})
+    for (const LinkShape& s : *shapes)
+      r = std::max(r, s.X_link_shape.translation().norm() + s.shape.boundingRadius());
   for (int cur = l; cur >= 0;) {
     const int pj = hand.links()[cur].parent_joint;
     if (pj < 0 || pj == j) break;
@@ -361,7 +362,7 @@ double GraspEvaluator::linkDistance(int link, const std::vector<Eigen::Isometry3
                                     const Eigen::Isometry3d& X_object_tcp,
                                     geometry::DistanceResult* nearest, int* shape) const {
   double best = std::numeric_limits<double>::infinity();
-  const auto& shapes = hand_.links()[link].shapes;
+  const auto& shapes = shapesOf(link);
   for (size_t s = 0; s < shapes.size(); ++s) {
     const Eigen::Isometry3d X = X_object_tcp * X_tcp_link[link] * shapes[s].X_link_shape;
     const geometry::DistanceResult r = object_.distance(shapes[s].shape, X);
@@ -381,7 +382,7 @@ double GraspEvaluator::linkDistance(int link, const std::vector<Eigen::Isometry3
 double GraspEvaluator::linkDistanceBound(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
                                          const Eigen::Isometry3d& X_object_tcp) const {
   double bound = std::numeric_limits<double>::infinity();
-  for (const LinkShape& s : hand_.links()[link].shapes)
+  for (const LinkShape& s : shapesOf(link))
     bound = std::min(bound, object_.distanceLowerBound(s.shape, X_object_tcp * X_tcp_link[link] * s.X_link_shape, bound));
   if (bound > geometry::kExactDistanceBelow) return bound;
   return linkDistance(link, X_tcp_link, X_object_tcp, nullptr, nullptr);
@@ -392,7 +393,7 @@ bool GraspEvaluator::planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_l
   if (!options_.support_plane) return false;
   const SupportPlane& p = *options_.support_plane;
   for (size_t l = 0; l < hand_.links().size(); ++l)
-    for (const LinkShape& s : hand_.links()[l].shapes)
+    for (const LinkShape& s : shapesOf(l))
       if (-geometry::support(s.shape, X_object_tcp * X_tcp_link[l] * s.X_link_shape, -p.normal) <
           p.offset - options_.penetration_tolerance)
         return true;
@@ -406,12 +407,12 @@ GraspEvaluator::Hit GraspEvaluator::hit(const Eigen::Isometry3d& X_object_tcp,
                                         bool with_obstacles) const {
   const auto X = hand_.linkPoses(q);
   for (size_t l = 0; l < hand_.links().size(); ++l)
-    for (const LinkShape& s : hand_.links()[l].shapes)
+    for (const LinkShape& s : shapesOf(l))
       if (object_.collides(s.shape, X_object_tcp * X[l] * s.X_link_shape)) return Hit::Object;
   if (planeViolated(X, X_object_tcp)) return Hit::Plane;
   if (with_obstacles && obstacles_)
     for (size_t l = 0; l < hand_.links().size(); ++l)
-      for (const LinkShape& s : hand_.links()[l].shapes)
+      for (const LinkShape& s : shapesOf(l))
         if (obstacles_->collides(s.shape, X_object_tcp * X[l] * s.X_link_shape)) return Hit::Obstacle;
   return Hit::None;
 }
@@ -426,7 +427,7 @@ bool GraspEvaluator::hitsObstacle(const Eigen::Isometry3d& X_object_tcp,
   if (!obstacles_) return false;
   const auto X = hand_.linkPoses(q);
   for (size_t l = 0; l < hand_.links().size(); ++l)
-    for (const LinkShape& s : hand_.links()[l].shapes)
+    for (const LinkShape& s : shapesOf(l))
       if (obstacles_->collides(s.shape, X_object_tcp * X[l] * s.X_link_shape)) return true;
   return false;
 }
@@ -494,7 +495,7 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
         const Eigen::Vector3d w = X_object_tcp.linear() * m.link_travel[i];
         const double len = w.norm();
         if (!(len > 1e-12)) continue;
-        const auto& shapes = hand_.links()[l].shapes;
+        const auto& shapes = shapesOf(l);
         for (size_t k = 0; k < shapes.size(); ++k) {
           const Eigen::Isometry3d Xs = X_object_tcp * X[l] * shapes[k].X_link_shape;
           const auto hit = object_.sweep(shapes[k].shape, Xs, w, len);
@@ -509,15 +510,28 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
                                     : std::numeric_limits<double>::infinity();
       continue;
     }
+    // Conservative advancement over the mover's links. A link's distance measured at t_at
+    // bounds it later by d_at - speed (t - t_at) (no point moves faster): a link is measured
+    // again only once that bound has used half its clearance or reaches the stop distance, so
+    // links far from the object cost one query, not one per step.
     double t = 0.0, t_safe = 0.0;
-    std::vector<double> link_d(m.links.size(), std::numeric_limits<double>::infinity());
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<double> link_d(m.links.size(), inf), d_at(m.links.size(), inf), t_at(m.links.size(), -1.0);
     for (int it = 0; it < options_.max_closing_steps; ++it) {
       setT(t);
-      X = hand_.linkPosesFromJoints(v);
-      double d = std::numeric_limits<double>::infinity(), step = std::numeric_limits<double>::infinity();
+      bool posed = false;
+      double d = inf, step = inf;
       for (size_t i = 0; i < m.links.size(); ++i) {
-        if (hand_.links()[m.links[i]].shapes.empty()) continue;
-        link_d[i] = linkDistanceBound(m.links[i], X, X_object_tcp);
+        if (shapesOf(m.links[i]).empty()) continue;
+        const double lb = t_at[i] < 0 ? -inf : d_at[i] - m.link_speed[i] * (t - t_at[i]);
+        if (lb < std::max(0.5 * d_at[i], options_.stop_distance)) {
+          if (!posed) X = hand_.linkPosesFromJoints(v), posed = true;
+          d_at[i] = linkDistanceBound(m.links[i], X, X_object_tcp);
+          t_at[i] = t;
+          link_d[i] = d_at[i];
+        } else {
+          link_d[i] = lb;
+        }
         d = std::min(d, link_d[i]);
         step = std::min(step, (link_d[i] - 0.5 * options_.stop_distance) / m.link_speed[i]);
       }
@@ -527,7 +541,8 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
       }
       t_safe = t;
       if (d <= options_.stop_distance || t >= 1.0) {
-        // Distances at the final t: links farther than the contact tolerance touch nothing.
+        // Distances (or lower bounds) at the final t: links farther than the contact tolerance
+        // touch nothing.
         for (size_t i = 0; i < m.links.size(); ++i) link_gap[m.links[i]] = link_d[i];
         break;
       }
@@ -601,8 +616,9 @@ std::vector<GraspContact> GraspEvaluator::readContacts(const ClosedHand& closed)
     const HandLink& link = hand_.links()[l];
     if (!link.contact || link_gap[l] > options_.contact_tolerance) continue;
     std::vector<GraspContact> mine;
-    for (size_t k = 0; k < link.shapes.size(); ++k) {
-      const LinkShape& s = link.shapes[k];
+    const std::vector<LinkShape>& shapes = shapesOf(l);
+    for (size_t k = 0; k < shapes.size(); ++k) {
+      const LinkShape& s = shapes[k];
       const Eigen::Isometry3d Xs = X_object_tcp * X[l] * s.X_link_shape;
       GraspContact c;
       Eigen::Vector3d dir;  // from the shape towards the contact
@@ -702,7 +718,7 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
   }
   if (options_.reject_inside)
     for (size_t l = 0; l < hand_.links().size(); ++l)
-      for (const LinkShape& s : hand_.links()[l].shapes)
+      for (const LinkShape& s : shapesOf(l))
         if (object_.contains((X_object_tcp * X[l] * s.X_link_shape).translation())) {
           cand.status = CandidateStatus::GraspCollides;
           return cand;

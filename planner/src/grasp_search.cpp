@@ -99,6 +99,12 @@ GraspSearch::GraspSearch(const Hand& hand, const geometry::TriangleMesh& mesh, c
   }
   evaluator_.emplace(hand, object_, mass_.center_of_mass, mass_.max_radius,
                      evaluator_options_, obstacles_ ? &*obstacles_ : nullptr);
+  if (hand.hasProxies()) {
+    EvaluatorOptions exact = evaluator_options_;
+    exact.exact_shapes = true;
+    exact_evaluator_.emplace(hand, object_, mass_.center_of_mass, mass_.max_radius, exact,
+                             obstacles_ ? &*obstacles_ : nullptr);
+  }
   result_.wrench_options = evaluator_->wrenchOptions();
   result_.support_plane = evaluator_->options().support_plane;
   result_.grip_force = options.evaluator.grip_force > 0 ? options.evaluator.grip_force : hand.config().grip_force;
@@ -375,6 +381,17 @@ PlanResult GraspSearch::finish() {
         continue;
       }
     }
+    // The search closed proxies of mesh links: close the described meshes again from the same
+    // pose; the grasp is what they give (a proxy stops where its mesh may not yet touch).
+    if (exact_evaluator_) {
+      GraspCandidate exact = exact_evaluator_->evaluate(f.cand.X_object_tcp, true);
+      if (!exact.forceClosure()) {
+        ++result_.exact_rejected;
+        continue;
+      }
+      exact.retreat_direction = f.cand.retreat_direction;
+      f.cand = std::move(exact);
+    }
     GraspCandidate g = std::move(f.cand);
     // volume_linf enumerates the Minkowski sum with Qhull: (wrenches per contact + 1)^contacts
     // points. Skipped beyond 3 contacts (seconds per grasp otherwise); a note says so.
@@ -402,6 +419,12 @@ PlanResult GraspSearch::finish() {
     chosen.push_back(g.X_object_tcp);
     result_.grasps.push_back(std::move(g));
   }
+  if (exact_evaluator_) {  // ranked again by the scores on the meshes
+    const quality::MetricInfo* metric = quality::findMetric(quality::metricName(options_.evaluator.score_metric));
+    const double sign = metric && metric->lower_is_better ? -1.0 : 1.0;
+    std::stable_sort(result_.grasps.begin(), result_.grasps.end(),
+                     [sign](const GraspCandidate& a, const GraspCandidate& b) { return sign * a.score > sign * b.score; });
+  }
   if (options_.robust_samples > 0 && !result_.grasps.empty()) {
     const double t_robust = elapsed();
     robustTrials();
@@ -416,7 +439,10 @@ PlanResult GraspSearch::finish() {
         " grasps: of " + std::to_string(found_.size()) + " force-closure candidates " +
         std::to_string(too_close) + " were within min_pose_distance (" + roundTrip(options_.min_pose_distance) +
         " m) of a better grasp, " + std::to_string(result_.approach_rejected) + " had a blocked approach, " +
-        std::to_string(result_.retreat_rejected) + " a blocked retreat");
+        std::to_string(result_.retreat_rejected) + " a blocked retreat" +
+        (exact_evaluator_ ? ", " + std::to_string(result_.exact_rejected) +
+                                " were not force closure when closed on the link meshes instead of their proxies"
+                          : std::string()));
   // Say when, by the contact model, no output grasp holds the object's weight in every
   // orientation (gravity_margin < 1 for all): ranked first is then only the least weak.
   const GraspCandidate* strongest = nullptr;

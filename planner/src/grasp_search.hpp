@@ -99,6 +99,9 @@ class GraspSearch {
   std::optional<geometry::ObjectProximity> obstacles_;  ///< all scene meshes, one BVH
   std::optional<geometry::Shape> scene_shape_;          ///< the same as a shape (object vs scene)
   std::optional<GraspEvaluator> evaluator_;
+  /// On the links' described shapes, when the search closes proxies (Hand::hasProxies): the
+  /// grasps finish() returns are re-evaluated with it.
+  std::optional<GraspEvaluator> exact_evaluator_;
   geometry::SurfaceSamples pool_;
   std::optional<SamplerContext> ctx_;
   std::shared_ptr<ompl::base::CompoundStateSpace> space_;

@@ -27,7 +27,7 @@ const std::vector<std::string> kConfigFields = {  // README "Hand config fields"
     "name", "urdf", "package_dirs", "root_link", "tcp_link", "tcp_offset", "approach_axis",
     "closing_axis", "actuated_joints", "contact_links", "mu", "max_width", "contact_model",
     "torsional_friction", "antipodal", "standoff", "pregrasp_distance", "mesh_dirs",
-    "fixed_joints", "description", "symmetry", "grip_force"};
+    "fixed_joints", "description", "symmetry", "grip_force", "collision_proxy"};
 
 Eigen::Isometry3d xyzRpy(const Eigen::Vector3d& xyz, const Eigen::Vector3d& rpy) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -165,6 +165,12 @@ HandConfig parseHandConfig(const std::string& json_text, const std::string& base
       if (c.standoff_min > c.standoff_max) f->fail("min > max");
     }
     if (auto f = root.find("pregrasp_distance")) c.pregrasp_distance = f->number(0, kMaxHandReach);
+    if (auto f = root.find("collision_proxy")) {
+      const std::string name = f->string();
+      if (name == "hull") c.collision_proxy = CollisionProxy::Hull;
+      else if (name == "none") c.collision_proxy = CollisionProxy::None;
+      else f->fail("'" + name + "' is unknown, expected \"hull\" or \"none\"");
+    }
     if (auto f = root.find("symmetry")) {
       f->requireObject("{\"axis\": \"approach\" | \"closing\" | [x, y, z], \"order\": N}");
       f->onlyKeys({"axis", "order"});

@@ -5,9 +5,33 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <string>
 
 namespace graspsynth::planner {
+namespace {
+
+// The search's stand-in for one shape: primitives and convex shapes are themselves; a mesh
+// becomes its convex hull (a flat or degenerate mesh, whose hull Qhull rejects, stays).
+LinkShape searchShape(const LinkShape& s, CollisionProxy proxy) {
+  const geometry::TriangleMesh* mesh = s.shape.triangleMesh();
+  if (s.shape.type() != geometry::Shape::Type::Mesh || !mesh || proxy == CollisionProxy::None) return s;
+  try {
+    return LinkShape{geometry::Shape::convex(mesh->vertices), s.X_link_shape};
+  } catch (const std::exception&) {
+    return s;
+  }
+}
+
+}  // namespace
+
+const char* toString(CollisionProxy proxy) {
+  switch (proxy) {
+    case CollisionProxy::Hull: return "hull";
+    case CollisionProxy::None: return "none";
+  }
+  return "?";
+}
 
 Hand::Hand(KinematicTree tree, HandConfig config, std::string source)
     : config_(std::move(config)),
@@ -83,10 +107,17 @@ Hand::Hand(KinematicTree tree, HandConfig config, std::string source)
   // X_root_tcp from FK with the TCP frame at the root (temporarily identity).
   const auto X_root_link = linkPosesFromJoints(jointValues(openJoints()));
   X_root_tcp_ = X_root_link[tcp] * config_.X_tcplink_tcp;
+  for (HandLink& link : links_) {
+    link.search_shapes.clear();
+    for (const LinkShape& s : link.shapes) {
+      link.search_shapes.push_back(searchShape(s, config_.collision_proxy));
+      has_proxies_ = has_proxies_ || link.search_shapes.back().shape.type() != s.shape.type();
+    }
+  }
   bool any_shape = false;
   const auto poses = linkPoses(openJoints());
   for (size_t l = 0; l < links_.size(); ++l)
-    for (const LinkShape& s : links_[l].shapes) {
+    for (const LinkShape& s : links_[l].search_shapes) {  // a proxy contains its shape
       any_shape = true;
       const Eigen::Isometry3d X = poses[l] * s.X_link_shape;
       reach_ = std::max(reach_, X.translation().norm() + s.shape.boundingRadius());

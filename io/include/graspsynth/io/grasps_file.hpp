@@ -107,6 +107,7 @@ struct RunInfo {
   std::optional<double> first_force_closure_s;
   planner::StopReason stop_reason = planner::StopReason::MaxCandidates;
   long approach_rejected = 0, retreat_rejected = 0;
+  long exact_rejected = 0;  ///< force closure on the mesh links' proxies, not on the meshes
   planner::StatusCounts status_counts;
   std::vector<std::string> notes;
 };

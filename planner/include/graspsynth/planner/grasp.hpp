@@ -75,6 +75,9 @@ struct EvaluatorOptions {
   bool reject_inside = true;
   /// Normal force per contact for the physical metrics [N]; 0: the hand config's grip_force.
   double grip_force = 0.0;
+  /// Close and check the links' described shapes (HandLink::shapes) instead of the search's
+  /// proxies (HandLink::search_shapes): the exact re-evaluation of the grasps a plan returns.
+  bool exact_shapes = false;
 };
 
 /// What became of a candidate. ScoringFailed: the quality module could not score its contacts
@@ -264,6 +267,10 @@ class GraspEvaluator {
                            const Eigen::Isometry3d& X_object_tcp) const;
   bool planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_link,
                      const Eigen::Isometry3d& X_object_tcp) const;
+  /// The shapes this evaluator closes and checks for link l (options.exact_shapes).
+  const std::vector<LinkShape>& shapesOf(std::size_t l) const {
+    return options_.exact_shapes ? hand_.links()[l].shapes : hand_.links()[l].search_shapes;
+  }
 
   const Hand& hand_;
   const geometry::ObjectProximity& object_;

@@ -32,7 +32,11 @@ struct LinkShape {
 struct HandLink {
   std::string name;
   int parent_joint = -1;        ///< index into Hand::joints(); -1 for the root link
-  std::vector<LinkShape> shapes;
+  std::vector<LinkShape> shapes;  ///< the collision geometry as described (URDF)
+  /// What the planner's search closes and collision-checks: `shapes` with every mesh shape
+  /// replaced by its conservative proxy (HandConfig::collision_proxy), which contains it. The
+  /// grasps a plan returns are re-evaluated on `shapes` (README "Mesh hands").
+  std::vector<LinkShape> search_shapes;
   bool contact = false;         ///< listed in contact_links: may touch the object
 };
 
@@ -67,6 +71,14 @@ struct HandSymmetry {
   std::vector<Eigen::Matrix3d> rotations() const;
 };
 
+/// Stand-in for a mesh collision shape during the search (config "collision_proxy"); each
+/// contains the mesh, so a proxy clear of the object means the mesh is clear.
+enum class CollisionProxy {
+  Hull,  ///< the mesh's convex hull (default)
+  None,  ///< the mesh itself (exact throughout, slow)
+};
+const char* toString(CollisionProxy proxy);
+
 /// Grasp config: the part of a hand description that URDF does not hold.
 struct HandConfig {
   std::string name;
@@ -97,6 +109,7 @@ struct HandConfig {
   /// clamped into their limits), e.g. a thumb's opposition or a finger spread.
   std::map<std::string, double> fixed_joints;
   HandSymmetry symmetry;              ///< config "symmetry": {"axis": "approach", "order": 2}
+  CollisionProxy collision_proxy = CollisionProxy::Hull;  ///< config "collision_proxy"
 };
 
 /// Largest distance from the TCP to any collision geometry of an open hand [m]: a larger hand
@@ -152,6 +165,9 @@ class Hand {
   /// [rad, m].
   std::vector<std::pair<std::string, double>> jointState(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
+  /// True when some link's search_shapes differ from its shapes (a mesh link with a proxy).
+  bool hasProxies() const { return has_proxies_; }
+
   /// Bounding radius of all collision geometry about the TCP at the open configuration [m].
   double reach() const { return reach_; }
 
@@ -163,6 +179,7 @@ class Hand {
   Eigen::Isometry3d X_root_tcp_ = Eigen::Isometry3d::Identity();
   std::string source_;
   double reach_ = 0.0;
+  bool has_proxies_ = false;
 };
 
 /// Names of the built-in hands ("parallel-jaw", "three-finger").

@@ -103,6 +103,9 @@ struct PlanResult {
   StatusCounts status_counts;           ///< candidates per CandidateStatus
   long approach_rejected = 0;           ///< force-closure grasps whose approach collides
   long retreat_rejected = 0;            ///< ... whose retreat (with the object) hits an obstacle
+  /// ... that were force closure on the search's proxies of mesh links but not when closed again
+  /// on the meshes themselves (HandLink::search_shapes vs shapes)
+  long exact_rejected = 0;
   std::optional<SupportPlane> support_plane;  ///< the plane used (given or the table), if any
   std::vector<std::string> notes;       ///< what the caller should know (cone coverage, ...)
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();
