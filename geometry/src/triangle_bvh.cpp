@@ -209,14 +209,31 @@ double segmentTriangleDistance2(const Eigen::Vector3d& p0, const Eigen::Vector3d
 double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
                                     double cap) const {
   const Eigen::Vector3d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
+  const Eigen::Vector3d d = p1 - p0;
+  const double dd = d.squaredNorm();
   double best2 = cap * cap;
   nearestFirst(
       best2, 0.0,
-      [&](const Node& n) {  // squared distance between the node's box and the segment's box
-        return (n.lo - hi).cwiseMax(lo - n.hi).cwiseMax(0.0).squaredNorm();
+      [&](const Node& n) {
+        // The larger of two lower bounds: the distance between the node's box and the
+        // segment's box, and the segment's distance to the box centre minus its half diagonal
+        // (tighter for a long diagonal segment, whose box is large).
+        const double boxes = (n.lo - hi).cwiseMax(lo - n.hi).cwiseMax(0.0).squaredNorm();
+        const Eigen::Vector3d c = 0.5 * (n.lo + n.hi);
+        const double u = dd > 0 ? std::clamp((c - p0).dot(d) / dd, 0.0, 1.0) : 0.0;
+        const double gap = (p0 + u * d - c).norm() - 0.5 * (n.hi - n.lo).norm();
+        return gap > 0 ? std::max(boxes, gap * gap) : boxes;
       },
       [&](int s) {
         const Tri& tri = tris_[static_cast<std::size_t>(s)];
+        // Cheap rejection first: the segment's distance to the triangle's centroid minus the
+        // triangle's radius about it bounds the distance from below.
+        const Eigen::Vector3d c = tri.v0 + (tri.e1 + tri.e2) * (1.0 / 3.0);
+        const double r2 = std::max({(tri.v0 - c).squaredNorm(), (tri.v0 + tri.e1 - c).squaredNorm(),
+                                    (tri.v0 + tri.e2 - c).squaredNorm()});
+        const double u = dd > 0 ? std::clamp((c - p0).dot(d) / dd, 0.0, 1.0) : 0.0;
+        const double gap = (p0 + u * d - c).norm() - std::sqrt(r2);
+        if (gap > 0 && gap * gap >= best2) return;
         best2 = std::min(best2, segmentTriangleDistance2(p0, p1, tri.v0, tri.e1, tri.e2));
       });
   return std::sqrt(best2);
