@@ -217,7 +217,8 @@ int runPlan(const PlanCli& cli) {
   if (options.time_limit > 0 && result.robust_time_s > options.time_limit / 3)
     std::cerr << "graspsynth: note: the robust trials took " << std::fixed << std::setprecision(1)
               << result.robust_time_s << " s after the search (" << options.robust_samples
-              << " per grasp; --robust-samples 0 skips them, --robust-samples N sets how many)\n";
+              << " per grasp on up to " << std::max(1, options.robust_pool) * options.num_grasps
+              << " grasps; --robust-samples 0 skips them, --robust-pool 0 runs them on the output grasps only)\n";
   if (result.grasps.empty()) {
     std::cerr << "graspsynth: no grasp found: " << explainNoGrasp(result, hand, mesh, size_warning, options.time_limit) << "\n";
     return 3;
@@ -235,7 +236,7 @@ const FlagNames kPlanFlags = {
     {"scale", "--scale"},                   {"table_up", "--up"},
     {"approach_cone", "--approach-cone"},   {"obstacles", "--scene"},
     {"mass", "--mass"},                     {"density", "--density"},
-    {"robust_samples", "--robust-samples"}, {"grip_force", "--grip-force"},
+    {"robust_samples", "--robust-samples"}, {"robust_pool", "--robust-pool"}, {"grip_force", "--grip-force"},
     {"metric", "--metric"},                 {"output_metrics", "--output-metrics"},
     {"stable_pose", "--stable-pose"}};
 
@@ -282,6 +283,10 @@ void addPlanCommand(CLI::App& app, Runner& runner) {
   sub->add_option("--grip-force", cli->plan.grip_force, "normal force per contact in N (default: the hand's grip_force)");
   sub->add_option("--robust-samples", cli->plan.robust_samples,
                   "perturbed trials per output grasp for its robust quality, 0: none (default 25)");
+  sub->add_option("--robust-pool", cli->plan.robust_pool,
+                  "rank by holding under noise: the robust trials run on the best K x --num-grasps grasps by "
+                  "--metric, the output is those most likely to hold gravity (ties: --metric); 0: rank by --metric "
+                  "alone (default 0)");
   sub->add_option("--view", cli->view, "also write the grasps page (as graspsynth view) to this HTML file");
   sub->add_flag("--no-progress", cli->no_progress, "no progress bar even on a terminal");
   sub->callback([cli, &runner] {

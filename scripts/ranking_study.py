@@ -8,7 +8,9 @@ computes per hand the ROC-AUC of each metric for "held against gravity from 6 di
 held_gravity, the mean over objects of the AUC within one object (objects with grasps that hold
 and grasps that drop; the count in brackets). Then, for the metrics named in
 --compare, re-plans top-10 lists ranked by each and reports how many of them hold, separately on
-the objects of even and odd index (a metric chosen on one half is checked on the other).
+the objects of even and odd index (a metric chosen on one half is checked on the other); a name
+NAME+robust ranks by the robust trials' p_gravity_margin over the best 3 x 10 by NAME
+(--robust-pool 3), a plain NAME by NAME alone (plan's default, --robust-pool 0).
 Writes study.md (the tables) and study.json (every grasp) to --out. Standard library only.
 
   python3 scripts/ranking_study.py --out /tmp/study [--grip-force 10] [--hands parallel-jaw]
@@ -61,7 +63,11 @@ def plan_and_validate(args, name, mesh, units, hand, metric, num, tag):
     cand = args.candidates if hand == "parallel-jaw" else args.candidates_multi
     if not os.path.exists(val):
         grip_flag = [] if args.grip_force is None else ["--grip-force", str(args.grip_force)]
-        code, _, err = run([args.bin, "plan", mesh, "--units", units, "--hand", hand, "--metric", metric,
+        # NAME+robust: ranked by the robust trials' p_gravity_margin over the best 3 x num by NAME
+        # (--robust-pool 3); a plain NAME: by NAME alone (--robust-pool 0, plan's default).
+        base, _, robust = metric.partition("+")
+        pool = "3" if robust == "robust" else "0"
+        code, _, err = run([args.bin, "plan", mesh, "--units", units, "--hand", hand, "--metric", base, "--robust-pool", pool,
                             "--num-grasps", str(num), "--max-candidates", str(cand), *grip_flag,
                             "--density", str(args.density), "--threads", "1", "--no-progress", "--out", plan])
         if code not in (0, 3):
@@ -92,7 +98,7 @@ def main():
     ap.add_argument("--grip-force", type=float, default=None,
                     help="normal force per contact [N] for every hand (default: each hand's own grip_force)")
     ap.add_argument("--density", type=float, default=400.0)
-    ap.add_argument("--compare", nargs="*", default=["epsilon_l1", "gravity_resistance"])
+    ap.add_argument("--compare", nargs="*", default=["epsilon_l1", "gravity_resistance", "gravity_resistance+robust"])
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     objs = objects(args.meshes)

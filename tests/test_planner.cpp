@@ -661,9 +661,22 @@ void checkGrasps(const Hand& hand, const geometry::TriangleMesh& mesh, const pla
       EXPECT_GE(planner::poseDistance(result.grasps[i].X_object_tcp, result.grasps[j].X_object_tcp,
                                       options.rotation_weight, hand.config().symmetry),
                 options.min_pose_distance - 1e-12);
-  // Ranked.
-  for (size_t i = 1; i < result.grasps.size(); ++i)
-    EXPECT_GE(result.grasps[i - 1].score, result.grasps[i].score);
+  // Ranked: by the robust probability of holding gravity, then the score (robust_pool), else
+  // by the score.
+  const bool robust_rank = options.robust_samples > 0 && options.robust_pool > 0;
+  for (size_t i = 1; i < result.grasps.size(); ++i) {
+    const auto& a = result.grasps[i - 1];
+    const auto& b = result.grasps[i];
+    if (robust_rank) {
+      ASSERT_TRUE(a.robust && b.robust);
+      EXPECT_GE(a.robust->p_gravity_margin, b.robust->p_gravity_margin);
+      if (a.robust->p_gravity_margin == b.robust->p_gravity_margin) {
+        EXPECT_GE(a.score, b.score);
+      }
+    } else {
+      EXPECT_GE(a.score, b.score);
+    }
+  }
 }
 
 geometry::TriangleMesh bundled(const std::string& name) {
@@ -835,6 +848,42 @@ TEST(Plan, MeshHandGraspsAreClosedOnTheMeshes) {
                 proxy.c_str(), agree, result.grasps.size());
     EXPECT_GE(agree, static_cast<int>(result.grasps.size()) * 8 / 10) << proxy;
   }
+}
+
+// Ranking by holding under noise is a re-ordering of the metric's longer list: with robust_pool
+// 3 and 6 grasps, the output is the first 6 of the metric's 18 (each with the same robust trials:
+// they are seeded by the position in that list) ordered by p_gravity_margin, then the score.
+TEST(Plan, RobustPoolReordersTheMetricsLongerList) {
+  const Hand hand = planner::loadHand("parallel-jaw");
+  const auto mesh = bundled("mug.obj");
+  auto options = quickOptions(1500);
+  options.max_candidates = 1500;  // also sanitized: 18 distinct grasps needed
+  options.robust_samples = 12;
+  options.robust_pool = 0;
+  options.num_grasps = 18;
+  options.min_pose_distance = 0.01;
+  const auto by_metric = planner::planGrasps(hand, mesh, options);
+  ASSERT_EQ(by_metric.grasps.size(), 18u);
+  options.robust_pool = 3;
+  options.num_grasps = 6;
+  const auto robust = planner::planGrasps(hand, mesh, options);
+  ASSERT_EQ(robust.grasps.size(), 6u);
+  checkGrasps(hand, mesh, robust, options);
+  std::vector<planner::GraspCandidate> expected = by_metric.grasps;
+  std::stable_sort(expected.begin(), expected.end(), [](const auto& a, const auto& b) {
+    return a.robust->p_gravity_margin != b.robust->p_gravity_margin ? a.robust->p_gravity_margin > b.robust->p_gravity_margin
+                                                                   : a.score > b.score;
+  });
+  for (size_t i = 0; i < robust.grasps.size(); ++i) {
+    EXPECT_TRUE(robust.grasps[i].X_object_tcp.isApprox(expected[i].X_object_tcp, 1e-12)) << i;
+    EXPECT_EQ(robust.grasps[i].robust->p_gravity_margin, expected[i].robust->p_gravity_margin) << i;
+    EXPECT_EQ(robust.grasps[i].score, expected[i].score) << i;
+  }
+  // Not the metric's own order (else the test shows nothing): some grasp moved up.
+  bool moved = false;
+  for (size_t i = 0; i < robust.grasps.size(); ++i)
+    moved = moved || !robust.grasps[i].X_object_tcp.isApprox(by_metric.grasps[i].X_object_tcp, 1e-12);
+  EXPECT_TRUE(moved);
 }
 
 TEST(Plan, SupportPlaneKeepsHandAbove) {
@@ -1030,6 +1079,7 @@ TEST(PlanCli, JsonSchemaAndRescoringThroughQualityCommand) {
     EXPECT_EQ(g["score"].get<double>(), g["quality"]["gravity_resistance"].get<double>());
   }
   EXPECT_EQ(doc["run"]["metric"], "gravity_resistance");
+  EXPECT_EQ(doc["run"]["robust_pool"], 0);
   for (std::size_t i = 1; i < doc["grasps"].size(); ++i)
     EXPECT_GE(doc["grasps"][i - 1]["score"].get<double>(), doc["grasps"][i]["score"].get<double>());
   // epsilon_l1 stays available.
@@ -1093,7 +1143,8 @@ TEST(PlanCli, OptionsBeyondTheirBoundsExitTwoNamingTheFlag) {
       {"--density nan", "--density: nan"}, {"--grip-force -1", "--grip-force: -1 is invalid"},
       {"--grip-force 0", "--grip-force: 0 is invalid"}, {"--grip-force nan", "--grip-force: nan"},
       {"--grip-force 1e9", "--grip-force: 1e+09 is invalid"}, {"--robust-samples=-1", "--robust-samples"},
-      {"--robust-samples 100001", "--robust-samples"}};
+      {"--robust-samples 100001", "--robust-samples"}, {"--robust-pool=-1", "--robust-pool: -1 is out of range"},
+      {"--robust-pool 101", "--robust-pool"}};
   for (const Case& c : cases)
     for (const char* threads : {"1", "2"}) {
       if (c.args.rfind("--threads", 0) == 0 && std::string(threads) == "2") continue;

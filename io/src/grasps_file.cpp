@@ -284,6 +284,7 @@ GraspsFile fromPlan(const planner::Hand& hand, const planner::PlanOptions& optio
   run.max_candidates = options.max_candidates;
   run.num_grasps = options.num_grasps;
   run.metric = quality::metricName(options.evaluator.score_metric);
+  run.robust_pool = options.robust_samples > 0 ? options.robust_pool : 0;
   run.batch_size = options.batch_size;
   run.min_pose_distance = options.min_pose_distance;
   run.rotation_weight = options.rotation_weight;
@@ -393,6 +394,7 @@ std::string toJson(const GraspsFile& f) {
   run["max_candidates"] = r.max_candidates;
   run["num_grasps"] = r.num_grasps;
   run["metric"] = r.metric;
+  run["robust_pool"] = r.robust_pool;
   run["batch_size"] = r.batch_size;
   run["min_pose_distance"] = r.min_pose_distance;
   run["rotation_weight"] = r.rotation_weight;
@@ -548,6 +550,7 @@ GraspsFile readGraspsFile(const std::string& text, const std::string& source) {
     r.num_grasps = static_cast<int>(run.at("num_grasps").integer(0, 1 << 30));
     r.metric = run.at("metric").string();
     if (!quality::findMetric(r.metric)) run.at("metric").fail("unknown metric \"" + r.metric + "\"");
+    if (const auto v = run.find("robust_pool")) r.robust_pool = static_cast<int>(v->integer(0, 100));
     r.batch_size = static_cast<int>(run.at("batch_size").integer(0, 1 << 30));
     r.min_pose_distance = run.at("min_pose_distance").number();
     r.rotation_weight = run.at("rotation_weight").number();

@@ -357,9 +357,12 @@ PlanResult GraspSearch::finish() {
   const Eigen::Vector3d approach = hand_.config().approach_axis;
   std::vector<Eigen::Isometry3d> chosen;
   long too_close = 0;
+  // Ranking by holding under noise takes a longer list by the metric to the robust trials.
+  const bool robust_rank = options_.robust_samples > 0 && options_.robust_pool > 0;
+  const int pool = robust_rank ? options_.robust_pool * options_.num_grasps : options_.num_grasps;
   for (size_t i : ranked_) {
     Found& f = found_[i];
-    if (static_cast<int>(result_.grasps.size()) >= options_.num_grasps) break;
+    if (static_cast<int>(result_.grasps.size()) >= pool) break;
     if (!farFromAll(chosen, f.cand.X_object_tcp, options_.min_pose_distance)) {
       ++too_close;
       continue;
@@ -419,16 +422,23 @@ PlanResult GraspSearch::finish() {
     chosen.push_back(g.X_object_tcp);
     result_.grasps.push_back(std::move(g));
   }
-  if (exact_evaluator_) {  // ranked again by the scores on the meshes
-    const quality::MetricInfo* metric = quality::findMetric(quality::metricName(options_.evaluator.score_metric));
-    const double sign = metric && metric->lower_is_better ? -1.0 : 1.0;
+  const quality::MetricInfo* metric = quality::findMetric(quality::metricName(options_.evaluator.score_metric));
+  const double sign = metric && metric->lower_is_better ? -1.0 : 1.0;
+  if (exact_evaluator_)  // ranked again by the scores on the meshes
     std::stable_sort(result_.grasps.begin(), result_.grasps.end(),
                      [sign](const GraspCandidate& a, const GraspCandidate& b) { return sign * a.score > sign * b.score; });
-  }
   if (options_.robust_samples > 0 && !result_.grasps.empty()) {
     const double t_robust = elapsed();
     robustTrials();
     result_.robust_time_s = elapsed() - t_robust;
+  }
+  if (robust_rank) {  // the most likely to hold under noise first, then the metric
+    std::stable_sort(result_.grasps.begin(), result_.grasps.end(), [sign](const GraspCandidate& a, const GraspCandidate& b) {
+      const double pa = a.robust ? a.robust->p_gravity_margin : 0.0, pb = b.robust ? b.robust->p_gravity_margin : 0.0;
+      return pa != pb ? pa > pb : sign * a.score > sign * b.score;
+    });
+    if (static_cast<int>(result_.grasps.size()) > options_.num_grasps)
+      result_.grasps.resize(static_cast<std::size_t>(options_.num_grasps));
   }
   std::sort(negatives_.begin(), negatives_.end(),
             [](const Negative& a, const Negative& b) { return a.index < b.index; });

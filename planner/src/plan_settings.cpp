@@ -31,6 +31,7 @@ PlanOptions planOptions(const PlanSettings& s) {
   options.mass = s.mass;
   options.density = s.density;
   options.robust_samples = s.robust_samples;
+  options.robust_pool = s.robust_pool;
   if (s.grip_force) {
     if (!(*s.grip_force > 0 && *s.grip_force <= 1e5))
       throw InputError("grip_force", roundTrip(*s.grip_force) + " is invalid, expected a force in (0, 1e5] N");

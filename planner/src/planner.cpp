@@ -72,6 +72,7 @@ void validate(const PlanOptions& o) {
   positive(o.density, "density", " kg/m^3");
   if (o.mass && o.density) throw InputError("mass", "give the mass or the density, not both");
   range(o.robust_samples, 0, 100000, "robust_samples");
+  range(o.robust_pool, 0, 100, "robust_pool");
   finite(o.robust_noise.translation, 0, "robust_noise.translation", " m");
   finite(o.robust_noise.rotation, 0, "robust_noise.rotation", " rad");
   finite(o.robust_noise.mu, 0, "robust_noise.mu", "");

@@ -313,6 +313,7 @@ PlanArgs planArgs(const py::kwargs& kwargs) {
     else if (n == "threads") a.plan.threads = optionValue<int>(value, n, "an integer");
     else if (n == "cone_edges") a.plan.cone_edges = optionValue<int>(value, n, "an integer");
     else if (n == "robust_samples") a.plan.robust_samples = optionValue<int>(value, n, "an integer");
+    else if (n == "robust_pool") a.plan.robust_pool = optionValue<int>(value, n, "an integer");
     else if (n == "min_distance") a.plan.min_distance = optionValue<double>(value, n, "a distance in m");
     else if (n == "metric") a.plan.metric = optionValue<std::string>(value, n, "a metric name");
     else if (n == "output_metrics") a.plan.output_metrics = optionValue<std::string>(value, n, "a comma list of metric names");
@@ -524,6 +525,6 @@ PYBIND11_MODULE(graspsynth, m) {
       "Ranked force-closure grasps of a mesh (a Mesh or a file path in m) for a hand (a Hand, or a built-in "
       "name or config path), as `graspsynth plan` plans them: options seed, num_grasps, max_candidates, "
       "time_limit, threads, metric, output_metrics, cone_edges, min_distance, support_plane, up, stable_pose, "
-      "approach_cone, scene, scene_units, mass, density, grip_force, robust_samples with the command's "
+      "approach_cone, scene, scene_units, mass, density, grip_force, robust_samples, robust_pool with the command's "
       "defaults. The GIL is released while planning.");
 }

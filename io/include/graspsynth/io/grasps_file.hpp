@@ -91,6 +91,7 @@ struct RunInfo {
   long max_candidates = 0;
   int num_grasps = 0;
   std::string metric = "epsilon_l1";
+  int robust_pool = 0;  ///< PlanOptions::robust_pool (0 in files written before it)
   int batch_size = 0;
   double min_pose_distance = 0.0, rotation_weight = 0.0;
   int cone_edges = 8;

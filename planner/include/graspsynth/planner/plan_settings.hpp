@@ -40,6 +40,7 @@ struct PlanSettings {
   std::optional<double> mass, density;  ///< kg, kg/m^3 (PlanOptions)
   std::optional<double> grip_force;     ///< N per contact; none: the hand's
   int robust_samples = 25;
+  int robust_pool = 0;  ///< PlanOptions::robust_pool
 };
 
 /// Sets the ranking metric from one metric name: the search computes force closure and that

@@ -72,6 +72,12 @@ struct PlanOptions {
   /// Perturbed trials per output grasp (RobustQuality; 0: none) and their noise.
   int robust_samples = 25;
   RobustNoise robust_noise;
+  /// Ranking by holding under noise: with robust trials, they run on the best robust_pool x
+  /// num_grasps distinct grasps by the metric, and the output is the num_grasps of them with the
+  /// highest robust p_gravity_margin (ties: the metric). 0 (default): the metric alone ranks
+  /// (the trials run on the output grasps only). Measured, it did not raise the top-10 hold rate
+  /// (README "Ranking that means something").
+  int robust_pool = 0;
   /// Rejected candidates (status other than ForceClosure) kept as labelled negatives in
   /// PlanResult::negatives: a seeded uniform sample without replacement of this size (bottom-k
   /// of a hash of (seed, candidate index)), so it depends on the seed and the candidates
