@@ -211,6 +211,10 @@ double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vect
   const Eigen::Vector3d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
   const Eigen::Vector3d d = p1 - p0;
   const double dd = d.squaredNorm();
+  auto distanceTo = [&](const Eigen::Vector3d& c) {  // from c to the segment
+    const double u = dd > 0 ? std::clamp((c - p0).dot(d) / dd, 0.0, 1.0) : 0.0;
+    return (p0 + u * d - c).norm();
+  };
   double best2 = cap * cap;
   nearestFirst(
       best2, 0.0,
@@ -219,9 +223,7 @@ double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vect
         // segment's box, and the segment's distance to the box centre minus its half diagonal
         // (tighter for a long diagonal segment, whose box is large).
         const double boxes = (n.lo - hi).cwiseMax(lo - n.hi).cwiseMax(0.0).squaredNorm();
-        const Eigen::Vector3d c = 0.5 * (n.lo + n.hi);
-        const double u = dd > 0 ? std::clamp((c - p0).dot(d) / dd, 0.0, 1.0) : 0.0;
-        const double gap = (p0 + u * d - c).norm() - 0.5 * (n.hi - n.lo).norm();
+        const double gap = distanceTo(0.5 * (n.lo + n.hi)) - 0.5 * (n.hi - n.lo).norm();
         return gap > 0 ? std::max(boxes, gap * gap) : boxes;
       },
       [&](int s) {
@@ -231,8 +233,7 @@ double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vect
         const Eigen::Vector3d c = tri.v0 + (tri.e1 + tri.e2) * (1.0 / 3.0);
         const double r2 = std::max({(tri.v0 - c).squaredNorm(), (tri.v0 + tri.e1 - c).squaredNorm(),
                                     (tri.v0 + tri.e2 - c).squaredNorm()});
-        const double u = dd > 0 ? std::clamp((c - p0).dot(d) / dd, 0.0, 1.0) : 0.0;
-        const double gap = (p0 + u * d - c).norm() - std::sqrt(r2);
+        const double gap = distanceTo(c) - std::sqrt(r2);
         if (gap > 0 && gap * gap >= best2) return;
         best2 = std::min(best2, segmentTriangleDistance2(p0, p1, tri.v0, tri.e1, tri.e2));
       });

@@ -235,9 +235,8 @@ bool isAncestorJoint(const Hand& hand, int joint, int link) {
 // of revolute joints in between: the chain of joint offsets plus the link's shape extents.
 double linkRadius(const Hand& hand, int j, int l) {
   double r = 0.0;
-  for (const auto* shapes : {&hand.links()[l].shapes, &hand.links()[l].search_shapes})
-    for (const LinkShape& s : *shapes)
-      r = std::max(r, s.X_link_shape.translation().norm() + s.shape.boundingRadius());
+  for (const LinkShape& s : hand.links()[l].search_shapes)  // a proxy contains its shape
+    r = std::max(r, s.X_link_shape.translation().norm() + s.shape.boundingRadius());
   for (int cur = l; cur >= 0;) {
     const int pj = hand.links()[cur].parent_joint;
     if (pj < 0 || pj == j) break;

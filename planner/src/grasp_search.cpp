@@ -37,6 +37,12 @@ EvaluatorOptions evaluatorOptionsFor(const geometry::TriangleMesh& mesh, const P
   return options;
 }
 
+// min_friction ranks smaller first; every other metric larger first.
+bool lowerIsBetter(quality::Metric m) {
+  const quality::MetricInfo* info = quality::findMetric(quality::metricName(m));
+  return info && info->lower_is_better;
+}
+
 std::string percent(long part, long whole) {
   return std::to_string(whole > 0 ? (100 * part + whole / 2) / whole : 0) + " %";
 }
@@ -304,8 +310,7 @@ void GraspSearch::merge(std::vector<BatchResult>& batches) {
   }
   // Ranking of everything found (best first, ties by candidate index: deterministic), kept
   // sorted by merging in each round's new grasps.
-  const quality::MetricInfo* metric = quality::findMetric(quality::metricName(options_.evaluator.score_metric));
-  const double sign = metric && metric->lower_is_better ? -1.0 : 1.0;  // min_friction: smaller first
+  const double sign = lowerIsBetter(options_.evaluator.score_metric) ? -1.0 : 1.0;
   auto better = [this, sign](size_t a, size_t b) {
     const Found& x = found_[a];
     const Found& y = found_[b];
@@ -422,8 +427,7 @@ PlanResult GraspSearch::finish() {
     chosen.push_back(g.X_object_tcp);
     result_.grasps.push_back(std::move(g));
   }
-  const quality::MetricInfo* metric = quality::findMetric(quality::metricName(options_.evaluator.score_metric));
-  const double sign = metric && metric->lower_is_better ? -1.0 : 1.0;
+  const double sign = lowerIsBetter(options_.evaluator.score_metric) ? -1.0 : 1.0;
   if (exact_evaluator_)  // ranked again by the scores on the meshes
     std::stable_sort(result_.grasps.begin(), result_.grasps.end(),
                      [sign](const GraspCandidate& a, const GraspCandidate& b) { return sign * a.score > sign * b.score; });
@@ -495,10 +499,9 @@ GraspSearch::Trial GraspSearch::robustTrial(const GraspCandidate& grasp, std::si
   overrides.center_of_mass = com;
   const GraspCandidate c = evaluator_->evaluate(D.inverse() * grasp.X_object_tcp, true, &overrides);
   const quality::Metric metric = options_.evaluator.score_metric;
-  const quality::MetricInfo* info = quality::findMetric(quality::metricName(metric));
   Trial r;
   r.force_closure = c.forceClosure();
-  r.value = info && info->lower_is_better ? quality::kMaxFriction : 0.0;
+  r.value = lowerIsBetter(metric) ? quality::kMaxFriction : 0.0;
   if (!r.force_closure) return r;
   r.value = quality::metricValue(c.quality, metric);
   r.holds_gravity = result_.mass > 0 && c.quality.gravity_resistance / kGravity >= result_.mass;
@@ -517,8 +520,7 @@ void GraspSearch::robustTrials() {
       trials[static_cast<std::size_t>(i)] = robustTrial(result_.grasps[static_cast<std::size_t>(i / N)],
                                                         static_cast<std::size_t>(i / N), static_cast<int>(i % N));
   });
-  const quality::MetricInfo* info = quality::findMetric(quality::metricName(options_.evaluator.score_metric));
-  const bool lower = info && info->lower_is_better;
+  const bool lower = lowerIsBetter(options_.evaluator.score_metric);
   for (std::size_t g = 0; g < G; ++g) {
     RobustQuality q;
     q.samples = N;
