@@ -118,6 +118,13 @@ Eigen::Matrix<double, D, D> invert(Eigen::Matrix<double, D, D> A) {
   return X;
 }
 
+// D+1 points of K (with their support keys), the vertices of a simplex.
+template <int D>
+struct Simplex {
+  std::array<Vec<D>, D + 1> pts;
+  std::array<std::uint64_t, D + 1> keys;
+};
+
 template <int D>
 class InnerPolytope {
  public:
@@ -159,6 +166,16 @@ class InnerPolytope {
   // to be large. Returns false when the candidates do not span D dimensions.
   template <class Candidates>
   bool initSimplex(const Candidates& C, const std::vector<std::uint64_t>& ckeys) {
+    Simplex<D> S;
+    if (!chooseGreedy(C, ckeys, S)) return false;
+    initSimplex(S);
+    return true;
+  }
+
+  // D+1 affinely independent candidate columns, chosen greedily to be large; false when the
+  // candidates do not span D dimensions.
+  template <class Candidates>
+  bool chooseGreedy(const Candidates& C, const std::vector<std::uint64_t>& ckeys, Simplex<D>& S) {
     const Eigen::Index n = C.cols();
     if (n < D + 1) return false;
     std::array<Eigen::Index, D + 1> chosen{};
@@ -190,8 +207,17 @@ class InnerPolytope {
       for (Eigen::Index j = 0; j < n; ++j) res_.col(j) -= q.dot(res_.col(j)) * q;
     }
     for (int i = 0; i <= D; ++i) {
-      pts_.push_back(C.col(chosen[i]));
-      keys_.push_back(ckeys[chosen[i]]);
+      S.pts[i] = C.col(chosen[i]);
+      S.keys[i] = ckeys[chosen[i]];
+    }
+    return true;
+  }
+
+  // The simplex of S as the whole polytope (S affinely independent).
+  void initSimplex(const Simplex<D>& S) {
+    for (int i = 0; i <= D; ++i) {
+      pts_.push_back(S.pts[i]);
+      keys_.push_back(S.keys[i]);
     }
     interior_.setZero();
     for (int i = 0; i <= D; ++i) interior_ += pts_[i];
@@ -218,7 +244,6 @@ class InnerPolytope {
       facets_.push_back(f);
       push(static_cast<int>(facets_.size()) - 1);
     }
-    return true;
   }
 
   // Pops the live facet with the smallest offset.
@@ -367,21 +392,21 @@ class InnerPolytope {
       makeFacet(f);
       return;
     }
-    setPlane(f, n / len, r0);
+    setPlane(f, n * (1.0 / len), r0);
   }
 
   // Links the new facets to each other: each ridge key must appear exactly twice. An
   // open-addressing table, stamped per call so it never needs clearing.
   void linkNewFacets() {
     std::size_t size = 16;
-    while (size < 2 * ridges_.size()) size *= 2;
+    int bits = 4;
+    while (size < 2 * ridges_.size()) size *= 2, ++bits;
     if (table_.size() < size) table_.assign(size, Slot{});
-    else size = table_.size();
     ++stamp_;
     const std::size_t mask = size - 1;
     std::size_t open = 0;
     for (const Ridge& r : ridges_) {
-      std::size_t h = static_cast<std::size_t>((r.key * 0x9E3779B97F4A7C15ull) >> 20) & mask;
+      std::size_t h = static_cast<std::size_t>((r.key * 0x9E3779B97F4A7C15ull) >> (64 - bits));
       for (;; h = (h + 1) & mask) {
         Slot& slot = table_[h];
         if (slot.stamp != stamp_) {  // empty: the first of the pair
@@ -431,19 +456,156 @@ InnerPolytope<D>& workspace(double scale) {
   return poly;
 }
 
-enum class Goal { ForceClosure, Epsilon };
+enum class Goal {
+  ForceClosure,  // a positive number when the origin is interior, else 0; P may stay unbuilt
+  Inside,        // the same, with P built and containing the origin (for a further search)
+  Epsilon        // the distance from the origin to the boundary (0 when not interior)
+};
 
-// Runs the inner-polytope growth. Returns epsilon (Goal::Epsilon) or, for Goal::ForceClosure,
-// a positive number when force-closure; 0 when the origin is not interior.
+enum class Walk { Inside, Outside, GaveUp };
+
+// A ray walk to the origin through simplices of points of K (Gilbert-style ray casting; each
+// step is the simplex method's basis exchange with the support oracle as its pricing step).
+// It keeps D+1 affinely independent points of K and the inverse of A = [points; 1 ... 1], whose
+// row i gives the barycentric coordinate lambda_i(x) = A^-1_i (x; 1), and follows the segment
+// from the first simplex's centroid c to the origin. Where the segment leaves the simplex through
+// the facet opposite vertex i, the support point along that facet's outward normal replaces
+// vertex i: the segment goes on inside the new simplex, so the exit parameter t only grows.
+// Once the origin is inside, but on or within closure_tol of a facet (common: a hard contact's
+// wrenches span a 3-D subspace through the origin), the support point along that facet's normal
+// enters by the simplex method's ratio test, which keeps the origin inside; degenerate ratio
+// tests could cycle, hence the step limit. Every answer is certified:
+//   Inside:  the origin is in the simplex, at least closure_tol from each facet (margin = the least);
+//   Outside: a plane supporting K passes within closure_tol of the origin or separates it;
+//   GaveUp:  ill-conditioned or too many steps (S undefined).
+// A few steps and no facet bookkeeping, where the inner polytope would build dozens of facets.
+template <int D, class Support>
+Walk walkToOrigin(const Support& support, Simplex<D>& S, double scale, double& margin) {
+  constexpr int N = D + 1;
+  Eigen::Matrix<double, N, N> A;
+  Vec<D> c = Vec<D>::Zero();
+  for (int i = 0; i < N; ++i) {
+    A.template block<D, 1>(0, i) = S.pts[i];
+    A(D, i) = 1.0;
+    c += S.pts[i];
+  }
+  c /= N;
+  Eigen::Matrix<double, N, N> Ainv;
+  try {
+    Ainv = invert<N>(A);
+  } catch (const Inconsistent&) {
+    return Walk::GaveUp;
+  }
+  const double closure_tol = kClosureTol * scale;
+  const double cond_tol = 1e-6 * scale;  // smallest vertex height over its facet
+  double t = 0;                           // the segment's point (1 - t) c is in the simplex
+  for (int step = 0; step < 4 * N; ++step) {
+    // lambda at the origin and at c; the segment leaves through the facet whose coordinate
+    // reaches zero first.
+    const Eigen::Matrix<double, N, 1> l0 = Ainv.col(D);
+    const Eigen::Matrix<double, N, 1> lc = Ainv.template leftCols<D>() * c + l0;
+    int exit = -1;
+    double t_exit = 1.0;
+    for (int i = 0; i < N; ++i) {
+      if (!(l0[i] < 0)) continue;
+      const double ti = std::max(t, lc[i] / (lc[i] - l0[i]));
+      if (exit < 0 || ti < t_exit) exit = i, t_exit = ti;
+    }
+    const bool inside = exit < 0;
+    double b = 0;
+    Vec<D> n;
+    if (!inside) {
+      t = t_exit;
+      const double g = Ainv.template block<1, D>(exit, 0).norm();
+      if (!(g * cond_tol < 1.0)) return Walk::GaveUp;  // vertex height 1 / g: too flat to trust
+      n = -Ainv.template block<1, D>(exit, 0).transpose() / g;
+      b = l0[exit] / g;  // the facet's plane: n.x = b (b < 0: the origin beyond it)
+    } else {
+      // The origin is in the simplex: done when it is clear of every facet.
+      int near = -1;
+      double near_g = 0;
+      margin = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < N; ++i) {
+        const double g = Ainv.template block<1, D>(i, 0).norm();
+        if (!(g * cond_tol < 1.0)) return Walk::GaveUp;  // too flat to trust
+        if (l0[i] / g < margin) margin = l0[i] / g, near = i, near_g = g;
+      }
+      if (margin > closure_tol) return Walk::Inside;
+      n = -Ainv.template block<1, D>(near, 0).transpose() / near_g;
+      b = margin;
+      exit = near;
+    }
+    const SupportPoint<D> sp = support(n);
+    if (sp.h <= closure_tol || sp.h - b <= kFacetTol * scale) return Walk::Outside;
+    if (!(sp.h - b > cond_tol)) return Walk::GaveUp;
+    Eigen::Matrix<double, N, 1> a;
+    a.template head<D>() = sp.point;
+    a(D) = 1.0;
+    const Eigen::Matrix<double, N, 1> u = Ainv * a;  // lambda(p); u(exit) < 0
+    int leave = exit;
+    if (inside) {
+      // The origin stays in the simplex (the simplex method's ratio test): p enters, the vertex
+      // j with u(j) > 0 that minimises lambda_j(0) / u(j) leaves.
+      leave = -1;
+      double best = 0;
+      for (int i = 0; i < N; ++i) {
+        if (!(u[i] > 0)) continue;
+        const double r = l0[i] / u[i];
+        if (leave < 0 || r < best) leave = i, best = r;
+      }
+      if (leave < 0) return Walk::GaveUp;
+    }
+    // Exchange column `leave` for (p; 1).
+    const double pivot = u(leave);
+    if (!(std::abs(pivot) > 0)) return Walk::GaveUp;
+    Ainv.row(leave) /= pivot;
+    for (int r = 0; r < N; ++r)
+      if (r != leave) Ainv.row(r) -= u(r) * Ainv.row(leave);
+    S.pts[leave] = sp.point;
+    S.keys[leave] = sp.key;
+  }
+  return Walk::GaveUp;
+}
+
+// The walk from D+1 candidate columns spread evenly over C (cheap; contacts' columns are
+// contiguous, so this takes a few of each; the offset skips column 0, the origin among the
+// L-infinity candidates), then from the greedy choice if that gave up.
+template <int D, class Support, class Candidates>
+Walk startWalk(InnerPolytope<D>& poly, const Support& support, const Candidates& C,
+               const std::vector<std::uint64_t>& ckeys, double scale, Simplex<D>& S,
+               double& margin) {
+  const Eigen::Index n = C.cols();
+  if (n < D + 1) return Walk::GaveUp;
+  for (int i = 0; i <= D; ++i) {
+    const Eigen::Index j = (i * n + n / 2) / (D + 1);
+    S.pts[i] = C.col(j);
+    S.keys[i] = ckeys[j];
+  }
+  Walk w = walkToOrigin<D>(support, S, scale, margin);
+  if (w != Walk::GaveUp) return w;
+  if (!poly.chooseGreedy(C, ckeys, S)) return Walk::Outside;  // rank < D: flat GWS
+  return walkToOrigin<D>(support, S, scale, margin);
+}
+
+// Runs the inner-polytope growth (after the simplex walk). Returns what `goal` says.
 template <int D, class Support, class Candidates>
 double growToOrigin(InnerPolytope<D>& poly, const Support& support, const Candidates& C,
                     const std::vector<std::uint64_t>& ckeys, double scale, Goal goal) {
-  if (!poly.initSimplex(C, ckeys)) return 0.0;  // rank < D: flat GWS
+  Simplex<D> S;
+  double margin = 0;
+  const Walk w = startWalk<D>(poly, support, C, ckeys, scale, S, margin);
+  if (w == Walk::Outside) return 0.0;
+  if (w == Walk::Inside && goal == Goal::ForceClosure) return margin;
+  if (w == Walk::Inside) poly.initSimplex(S);
+  else if (!poly.initSimplex(C, ckeys)) return 0.0;  // rank < D: flat GWS
   const double closure_tol = kClosureTol * scale;
   for (;;) {
     const int f = poly.popMin();
     const auto& F = poly.facet(f);
-    if (goal == Goal::ForceClosure && F.b > closure_tol) return F.b;  // origin inside P
+    if (goal != Goal::Epsilon && F.b > closure_tol) {  // origin inside P
+      poly.pushBack(f);
+      return F.b;
+    }
     const SupportPoint<D> s = support(F.n);
     if (s.h - F.b <= poly.eps() || poly.hasKey(s.key)) {
       // The facet's plane supports the GWS: F.b is the distance to the boundary (signed).
@@ -470,13 +632,26 @@ void checkDim(const Eigen::Ref<const Eigen::MatrixXd>& W) {
   if (W.cols() == 0) throw std::invalid_argument("wrench matrix: no wrenches");
 }
 
+// The wrenches with fixed rows and their keys (the column indices), in per-thread buffers that
+// keep their capacity: a force-closure test is short enough for two allocations to show.
+template <int D>
+const Eigen::Matrix<double, D, Eigen::Dynamic>& fixedRowsOf(const Eigen::Ref<const Eigen::MatrixXd>& Wd,
+                                                           const std::vector<std::uint64_t>*& keys) {
+  thread_local Eigen::Matrix<double, D, Eigen::Dynamic> W;
+  thread_local std::vector<std::uint64_t> column_keys;
+  W = Wd;
+  while (column_keys.size() < static_cast<std::size_t>(W.cols())) column_keys.push_back(column_keys.size());
+  column_keys.resize(W.cols());
+  keys = &column_keys;
+  return W;
+}
+
 template <int D>
 double convGoal(const Eigen::Ref<const Eigen::MatrixXd>& Wd, Goal goal) {
-  const Eigen::Matrix<double, D, Eigen::Dynamic> W = fixedRows<D>(Wd);
+  const std::vector<std::uint64_t>* keys = nullptr;
+  const Eigen::Matrix<double, D, Eigen::Dynamic>& W = fixedRowsOf<D>(Wd, keys);
   const double scale = wrenchScale(Wd);
-  std::vector<std::uint64_t> keys(W.cols());
-  for (std::size_t j = 0; j < keys.size(); ++j) keys[j] = j;
-  return growToOrigin<D>(workspace<D>(scale), ConvSupport<D>{W}, W, keys, scale, goal);
+  return growToOrigin<D>(workspace<D>(scale), ConvSupport<D>{W}, W, *keys, scale, goal);
 }
 
 // Candidates for the initial simplex of an L-infinity GWS: the origin and each single-contact
@@ -526,19 +701,7 @@ double linfGauge(const WrenchSet& set, const Vec<D>& mask) {
   minkowskiCandidates<D>(set, W, C, keys);
   InnerPolytope<D>& poly = workspace<D>(scale);
   const MinkowskiSupport<D> support{W, set.contact_begin};
-  if (!poly.initSimplex(C, keys)) return 0.0;
-  const double closure_tol = kClosureTol * scale;
-  for (;;) {
-    const int f = poly.popMin();
-    const auto& F = poly.facet(f);
-    if (F.b > closure_tol) {
-      poly.pushBack(f);
-      break;
-    }
-    const SupportPoint<D> s = support(F.n);
-    if (s.h - F.b <= poly.eps() || poly.hasKey(s.key)) return 0.0;  // not force-closure
-    poly.addPoint(s.point, s.key, f);
-  }
+  if (growToOrigin<D>(poly, support, C, keys, scale, Goal::Inside) <= 0) return 0.0;
   poly.setGauge(mask);
   for (;;) {
     const int f = poly.popMin();
@@ -585,7 +748,7 @@ double rayShoot(const Eigen::Ref<const Eigen::MatrixXd>& Wd, const Eigen::Ref<co
   for (std::size_t j = 0; j < keys.size(); ++j) keys[j] = j;
   InnerPolytope<D>& poly = workspace<D>(scale);
   const ConvSupport<D> support{W};
-  if (growToOrigin<D>(poly, support, W, keys, scale, Goal::ForceClosure) <= 0) return -1.0;
+  if (growToOrigin<D>(poly, support, W, keys, scale, Goal::Inside) <= 0) return -1.0;
   for (;;) {
     // The live facet the ray leaves P through.
     int hit = -1;
