@@ -4,7 +4,8 @@
 // 1. rate/<hand>/<object>/threads:<T>/rep:<R>: planGrasps on the ~15.7k-triangle scans
 //    (textured_simple_reoriented.obj of 006_mustard_bottle, 005_tomato_soup_can,
 //    035_power_drill) with time_limit 0, a fixed candidate budget (parallel-jaw 20000,
-//    three-finger 256, the Franka hand a tenth of the jaw's, Allegro 256), num_grasps 10, seed 1. Rate = candidates_evaluated / search_time_s
+//    three-finger 256, the Franka hand a tenth of the jaw's, Allegro and the linkage gripper
+//    (examples/hands/linkage_gripper.json, in the repository) 256), num_grasps 10, seed 1. Rate = candidates_evaluated / search_time_s
 //    (setup: mass properties, BVHs, surface pool and OMPL space, is left out and reported apart).
 //    The three-finger hand closes three revolute fingers by conservative advancement, about
 //    100 candidates/s on these scans, so 4000 candidates would take ~40 s per run: its default
@@ -100,7 +101,9 @@ const std::vector<std::string> kHands = {"parallel-jaw", "three-finger"};
 // Mesh hands (tests/hands configs on ../shared/hands, when present): as configured (hull proxies
 // of the mesh links in the search) and, on the first rate object, with "collision_proxy": "none"
 // (the meshes throughout: the reference of the same run).
-const std::vector<std::string> kMeshHands = {"franka", "allegro"};
+const std::vector<std::string> kMeshHands = {"franka", "allegro", "linkage"};
+// Hands without mesh links have no "-mesh" reference (the project's linkage gripper: boxes).
+bool hasMeshReference(const std::string& name) { return name != "linkage"; }
 constexpr const char* kMeshReference = "-mesh";
 const std::vector<std::string> kRateObjects = {"006_mustard_bottle", "005_tomato_soup_can",
                                                "035_power_drill"};
@@ -111,11 +114,12 @@ std::string ycbRoot() { return std::string(GRASPSYNTH_SOURCE_DIR) + "/../shared/
 
 std::string meshHandConfig(const std::string& name) {
   const std::string base = name.substr(0, name.find('-'));
+  if (base == "linkage") return std::string(GRASPSYNTH_SOURCE_DIR) + "/examples/hands/linkage_gripper.json";
   return std::string(GRASPSYNTH_SOURCE_DIR) + "/tests/hands/" + base + "_hand.json";
 }
 bool isMeshHand(const std::string& name) { return name != "parallel-jaw" && name != "three-finger"; }
 bool meshHandPresent(const std::string& name) {
-  if (!isMeshHand(name)) return true;
+  if (!isMeshHand(name) || name.rfind("linkage", 0) == 0) return true;  // the linkage is in the repo
   const std::string root = std::string(GRASPSYNTH_SOURCE_DIR) + "/../shared/hands/";
   return fs::exists(root + (name.rfind("franka", 0) == 0 ? "franka_panda_hand" : "allegro_hand"));
 }
@@ -414,7 +418,7 @@ void registerAll() {
       continue;
     }
     for (const std::string& object : kRateObjects) rates.push_back({hn, object});
-    rates.push_back({hn + kMeshReference, kRateObjects.front()});
+    if (hasMeshReference(hn)) rates.push_back({hn + kMeshReference, kRateObjects.front()});
   }
   for (const auto& [hn, object] : rates) {
     if (!fs::exists(ycbRoot() + "/" + object + "/" + kScan)) {

@@ -19,11 +19,14 @@
 #include "cli_runner.hpp"
 
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <set>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -50,6 +53,7 @@ const std::string kSource = GRASPSYNTH_SOURCE_DIR;
 const std::string kBinary = GRASPSYNTH_BINARY_DIR;
 const std::string kFranka = kSource + "/tests/hands/franka_hand.json";
 const std::string kAllegro = kSource + "/tests/hands/allegro_hand.json";
+const std::string kLinkage = kSource + "/examples/hands/linkage_gripper.json";
 const std::string kAllegroUrdf =
     kSource + "/../shared/hands/allegro_hand/kuka_allegro_description/allegro_touch_sensor.urdf";
 const std::string kFrankaUrdf =
@@ -145,6 +149,41 @@ TEST(Hand, ThreeFingerForwardKinematicsClosedForm) {
       EXPECT_NEAR((z - (std::sin(phi) * inward + std::cos(phi) * Eigen::Vector3d::UnitZ())).norm(), 0.0, 1e-12);
     }
   }
+}
+
+// The linkage gripper's four-bar per side, written as mimic joints: the finger keeps its
+// orientation, its pad moves on the driver's 5 cm arc, the follower's tip stays on the finger's
+// tab (the parallelogram closes), over seeded random joint values of both sides.
+TEST(Hand, LinkageGripperFourBarClosedForm) {
+  const Hand hand = planner::loadHand(kLinkage);
+  ASSERT_EQ(hand.dof(), 2);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-0.4, 0.45);
+  auto padFace = [](double q) { return 0.036 - 0.05 * std::sin(q) - 0.013; };  // inner face, y
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::Vector2d q(angle(rng), angle(rng));
+    const auto X = hand.linkPoses(q);
+    for (int side = 0; side < 2; ++side) {
+      const double s = side == 0 ? 1.0 : -1.0;
+      const std::string name = side == 0 ? "left" : "right";
+      const int finger = hand.linkIndex(name + "_finger");
+      const int follower = hand.linkIndex(name + "_follower");
+      ASSERT_GE(finger, 0);
+      ASSERT_GE(follower, 0);
+      // TCP 13.5 cm above the base (1-1.5 cm inside the fingertips); the driver's pivot at (0, 3.6 s, 5.5) cm, 5 cm long.
+      const Eigen::Vector3d joint(0, s * (0.036 - 0.05 * std::sin(q[side])), 0.055 + 0.05 * std::cos(q[side]) - 0.135);
+      EXPECT_NEAR((X[finger].translation() - joint).norm(), 0.0, 1e-12) << name;
+      EXPECT_NEAR((X[finger].linear() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12) << name;
+      const Eigen::Vector3d follower_tip = X[follower] * Eigen::Vector3d(0, 0, 0.05);
+      EXPECT_NEAR((follower_tip - (joint + Eigen::Vector3d(0, s * 0.012, 0.012))).norm(), 0.0, 1e-12) << name;
+    }
+  }
+  // Open 8.5 cm between the pads (the config's max_width), closed 2.5 mm.
+  const auto Xo = hand.linkPoses(hand.openJoints());
+  EXPECT_NEAR(2 * padFace(-0.4), 0.085, 2e-4);
+  EXPECT_NEAR(Xo[hand.linkIndex("left_finger")].translation().y() - 0.013, padFace(-0.4), 1e-12);
+  EXPECT_NEAR(2 * padFace(0.45), 0.0025, 1e-4);
+  EXPECT_DOUBLE_EQ(hand.config().max_width, 0.085);
 }
 
 TEST(Hand, FrankaConfigLoadsMeshes) {
@@ -748,6 +787,30 @@ TEST(Plan, AllegroHandFindsGrasps) {
   checkGrasps(hand, mesh, result, options);
 }
 
+// Each side closes until its pad touches: both pads in contact; same grasps with 1 and 2 threads.
+TEST(Plan, LinkageGripperFindsGraspsOnTheTable) {
+  const Hand hand = planner::loadHand(kLinkage);
+  for (const char* name : {"cylinder.obj", "box.obj", "mug.obj"}) {
+    const auto mesh = bundled(name);
+    auto options = quickOptions(1000);
+    const auto result = planner::planGrasps(hand, mesh, options);
+    EXPECT_GE(result.grasps.size(), 3u) << name;
+    checkGrasps(hand, mesh, result, options);
+    for (const auto& g : result.grasps) {  // both pads touch (a pad may touch twice: a mug's rim)
+      std::set<std::string> links;
+      for (const auto& c : g.contacts) links.insert(c.link);
+      EXPECT_EQ(links, (std::set<std::string>{"left_finger", "right_finger"})) << name;
+    }
+    options.threads = 2;
+    const auto two = planner::planGrasps(hand, mesh, options);
+    ASSERT_EQ(two.grasps.size(), result.grasps.size()) << name;
+    for (size_t i = 0; i < two.grasps.size(); ++i) {
+      EXPECT_TRUE(two.grasps[i].X_object_tcp.isApprox(result.grasps[i].X_object_tcp, 0.0)) << name << " " << i;
+      EXPECT_EQ(two.grasps[i].score, result.grasps[i].score) << name << " " << i;
+    }
+  }
+}
+
 namespace {
 
 // A shared-hand config from tests/hands with its paths made absolute and `collision_proxy` set,
@@ -1014,6 +1077,7 @@ TEST_P(YcbObject, ParallelJawTenGraspsOnTheTable) {
   plan("parallel-jaw", name == "025_mug" || name == "037_scissors" ? 20000 : 5000, 10, true);
 }
 TEST_P(YcbObject, ThreeFingerFiveGraspsFreeFloating) { plan("three-finger", 400, 5, false); }
+TEST_P(YcbObject, LinkageGripperFiveGraspsFreeFloating) { plan(kLinkage, 600, 5, false); }
 
 INSTANTIATE_TEST_SUITE_P(Shared, YcbObject, ::testing::ValuesIn(kYcbObjects),
                          [](const ::testing::TestParamInfo<const char*>& info) {
