@@ -486,6 +486,15 @@ TEST(Proximity, DistanceLowerBoundClosedForm) {
   // Box: its longest axis with the half-diagonal of the others (0.05 x 0.1 x 0.4 box, z up).
   EXPECT_NEAR(cube.distanceLowerBound(g::Shape::box({0.1, 0.2, 0.8}), at({0.8, 0, 0})),
               0.3 - std::hypot(0.05, 0.1), 1e-12);
+  // A pad (thin along x) 2 mm off the +x face: its capsule (half-diagonal 12.5 mm) touches the
+  // face, the separating axis x gives the distance; 0.4 mm off, below kExactDistanceBelow, the
+  // capsule's 0 (the caller then asks for the exact distance).
+  const g::Shape pad = g::Shape::box({0.012, 0.022, 0.045});
+  EXPECT_NEAR(cube.distanceLowerBound(pad, at({0.5 + 0.002 + 0.006, 0.1, 0.2})), 0.002, 1e-12);
+  const double capped = cube.distanceLowerBound(pad, at({0.5 + 0.002 + 0.006, 0.1, 0.2}), 0.001);
+  EXPECT_GE(capped, 0.001);  // "at least the cap"
+  EXPECT_LE(capped, 0.002 + 1e-12);
+  EXPECT_EQ(cube.distanceLowerBound(pad, at({0.5 + 0.0004 + 0.006, 0.1, 0.2})), 0.0);
 }
 
 // The cheap distance bound never exceeds FCL's distance, and equals it for spheres and capsules

@@ -582,7 +582,27 @@ double ObjectProximity::distanceLowerBound(const Shape& shape,
   }
   const Eigen::Vector3d c = X_object_shape * centre, a = X_object_shape.linear() * axis;
   const double d = impl_->rays.segmentDistance(c - a, c + a, cap + radius);
-  return std::max(0.0, d - radius);
+  const double capsule = std::max(0.0, d - radius);
+  // Within kExactDistanceBelow the capsule would send the caller to the exact distance, yet it
+  // is loose for flat shapes (a box pad's half-diagonal against its half-thickness: millimetres).
+  // The separating-axis gap of the shape itself to each triangle (object and shape axes) is a
+  // lower bound too, cheap on the same tree: when it clears kExactDistanceBelow it is the bound.
+  // Spheres and capsules are their own capsule; meshes go through FCL.
+  if (capsule > kExactDistanceBelow || capsule >= cap || si.type == Shape::Type::Sphere ||
+      si.type == Shape::Type::Capsule || impl_->useFcl(shape))
+    return capsule;
+  const PlacedShape placed(si, X_object_shape);
+  // Pruned at the cap only above kExactDistanceBelow, so that a stop at that floor always means
+  // "some triangle is nearer than it".
+  double best = cap > kExactDistanceBelow ? cap : std::numeric_limits<double>::infinity();
+  impl_->rays.nearest(
+      best, kExactDistanceBelow,
+      [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return std::max(0.0, placed.boxGap(lo, hi)); },
+      [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+        best = std::min(best, std::max(0.0, placed.triangleGap(v0, e1, e2)));
+      });
+  // The search stops early once best <= kExactDistanceBelow: then only the capsule is known.
+  return best > kExactDistanceBelow ? std::max(capsule, best) : capsule;
 }
 
 std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,

@@ -158,8 +158,11 @@ class ObjectProximity {
   /// the shape (the shape itself for spheres and capsules; a cylinder's axis with its radius; a
   /// box's longest axis with the half-diagonal of the other two; for convex and mesh shapes a
   /// capsule along the principal axis of their points),
-  /// 0 when that capsule touches the surface, on the library's AABB tree. Results >= cap only
-  /// mean "at least cap" (the search prunes there).
+  /// 0 when that capsule touches the surface, on the library's AABB tree. Where that capsule
+  /// comes within kExactDistanceBelow, boxes, cylinders and convex shapes also get the largest
+  /// separating-axis gap (object and shape axes) to the nearest triangle, used when it clears
+  /// kExactDistanceBelow (a flat pad facing the surface: the distance itself). Results >= cap
+  /// only mean "at least cap" (the search prunes there).
   double distanceLowerBound(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
                             double cap = std::numeric_limits<double>::infinity()) const;
 
