@@ -611,6 +611,99 @@ TEST(Evaluator, RotatingFingersStopWithinTheStopDistance) {
   EXPECT_GE(with_contacts, 10);
 }
 
+namespace {
+
+// Points of a shape (shape frame) whose convex hull is the shape or, for round shapes, samples of
+// its surface in the directions `dirs`: a rigid motion's point speed is convex in the point, so
+// its maximum over the shape is at these.
+std::vector<Eigen::Vector3d> extremePoints(const geometry::Shape& shape, const std::vector<Eigen::Vector3d>& dirs) {
+  std::vector<Eigen::Vector3d> pts;
+  switch (shape.type()) {
+    case geometry::Shape::Type::Box:
+      for (int c = 0; c < 8; ++c)
+        pts.push_back(0.5 * shape.boxSize().cwiseProduct(Eigen::Vector3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1)));
+      break;
+    case geometry::Shape::Type::Sphere:
+      for (const auto& d : dirs) pts.push_back(shape.radius() * d);
+      break;
+    case geometry::Shape::Type::Capsule:
+      for (const auto& d : dirs)
+        pts.push_back(shape.radius() * d + Eigen::Vector3d(0, 0, (d.z() > 0 ? 0.5 : -0.5) * shape.length()));
+      break;
+    case geometry::Shape::Type::Cylinder:
+      for (int i = 0; i < 32; ++i)
+        for (double z : {-0.5, 0.5})
+          pts.push_back(Eigen::Vector3d(shape.radius() * std::cos(i * 0.19634954084936207),
+                                        shape.radius() * std::sin(i * 0.19634954084936207), z * shape.length()));
+      break;
+    default:
+      for (Eigen::Index j = 0; j < shape.triangleMesh()->vertices.cols(); ++j) pts.push_back(shape.triangleMesh()->vertices.col(j));
+  }
+  return pts;
+}
+
+}  // namespace
+
+// The speed bound conservative advancement steps by holds: on random paths (other joints at
+// random values within their limits), no extreme point of any shape of a moved link moves faster
+// (finite differences of its position) than moverLinkSpeed, for every hand at hand; and for the
+// linkage finger, which keeps its orientation, the bound is its pad's arc speed (5 cm x 0.85 rad),
+// not the sum over its two joints.
+TEST(Evaluator, LinkSpeedBoundsHoldOnRandomPaths) {
+  std::vector<std::string> hands = {"parallel-jaw", "three-finger", kLinkage};
+  if (fs::exists(kFrankaUrdf)) hands.push_back(kFranka);
+  if (fs::exists(kAllegroUrdf)) hands.push_back(kAllegro);
+  const Scene scene(geometry::makeSphere(0.04, 2));
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> gauss;
+  std::vector<Eigen::Vector3d> dirs;
+  for (int i = 0; i < 64; ++i) dirs.push_back(Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized());
+  for (const std::string& name : hands) {
+    const Hand hand = planner::loadHand(name);
+    const planner::GraspEvaluator evaluator(hand, scene.object, scene.mass.center_of_mass, scene.mass.max_radius,
+                                            planner::EvaluatorOptions{});
+    const Eigen::VectorXd v_open = hand.jointValues(hand.openJoints());
+    const Eigen::VectorXd v_closed = hand.jointValues(hand.closedJoints());
+    double tightest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < evaluator.moverCount(); ++k) {
+      const std::vector<int>& js = evaluator.moverJoints(k);
+      for (int trial = 0; trial < 8; ++trial) {
+        // The other revolute and prismatic joints anywhere within their limits.
+        Eigen::VectorXd v = v_open;
+        for (size_t j = 0; j < hand.joints().size(); ++j) {
+          const auto& joint = hand.joints()[j];
+          if (joint.type != planner::HandJoint::Type::Fixed && joint.upper > joint.lower)
+            v[static_cast<Eigen::Index>(j)] = joint.lower + unit(rng) * (joint.upper - joint.lower);
+        }
+        auto at = [&](double t) {
+          Eigen::VectorXd w = v;
+          for (int j : js) w[j] = v_open[j] + t * (v_closed[j] - v_open[j]);
+          return hand.linkPosesFromJoints(w);
+        };
+        const double t = unit(rng), h = 1e-6;
+        const auto X0 = at(t), X1 = at(t + h);
+        for (size_t l = 0; l < hand.links().size(); ++l) {
+          const double bound = evaluator.moverLinkSpeed(k, static_cast<int>(l));
+          double fastest = 0.0;
+          for (const auto& s : hand.links()[l].search_shapes)
+            for (const Eigen::Vector3d& p : extremePoints(s.shape, dirs)) {
+              const Eigen::Vector3d q = s.X_link_shape * p;
+              fastest = std::max(fastest, (X1[l] * q - X0[l] * q).norm() / h);
+            }
+          if (bound == 0.0) {
+            EXPECT_LE(fastest, 1e-6) << name << " mover " << k << " link " << hand.links()[l].name;
+            continue;
+          }
+          EXPECT_LE(fastest, bound * (1 + 1e-4) + 1e-9) << name << " mover " << k << " link " << hand.links()[l].name;
+          if (name == kLinkage && hand.links()[l].name == "left_finger") tightest = std::min(tightest, bound);
+        }
+      }
+    }
+    if (name == kLinkage) EXPECT_NEAR(tightest, 0.05 * 0.85, 1e-12);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Search
 // ---------------------------------------------------------------------------------------------

@@ -249,6 +249,46 @@ double linkRadius(const Hand& hand, int j, int l) {
   return r;
 }
 
+// Sum of the joint-origin offsets from joint `from`'s origin up the chain to joint `to`'s
+// (an ancestor): bounds their distance in any configuration.
+double chainOffset(const Hand& hand, int from, int to) {
+  double r = 0.0;
+  for (int j = from; j >= 0 && j != to;) {
+    const HandJoint& joint = hand.joints()[j];
+    r += joint.X_parent_joint.translation().norm();
+    j = hand.links()[joint.parent_link].parent_joint;
+  }
+  return r;
+}
+
+// A point p of link l moved by revolute joints j_1..j_K (root to leaf, rates r_k per unit of the
+// closing parameter, unit axes a_k, origins c_k) has the velocity
+//   v = Omega x (p - c_K) + sum_{m<K} P_m x (c_{m+1} - c_m),  P_m = sum_{k<=m} r_k a_k, Omega = P_K,
+// so |v| <= |Omega| R_K + sum_m |P_m| |c_{m+1} - c_m|. Where the joints of a sum have parallel
+// axes (they stay parallel: a turn about one of them turns the others' directions not at all)
+// |P_m| is |sum r_k s_k| with the signs of the axes; else sum |r_k|. Much tighter than
+// sum |r_k| R_k when turns cancel (a linkage finger that keeps its orientation: Omega = 0).
+// +inf when a prismatic joint is in the chain (the caller keeps its other bound).
+double chainSpeedBound(const Hand& hand, const std::vector<int>& chain, const std::vector<double>& rates, int link,
+                       const std::vector<Eigen::Isometry3d>& X_tcp_link) {
+  const auto& joints = hand.joints();
+  std::vector<Eigen::Vector3d> axes;
+  for (int j : chain) {
+    if (joints[j].type == HandJoint::Type::Prismatic) return std::numeric_limits<double>::infinity();
+    axes.push_back(X_tcp_link[joints[j].parent_link].linear() * joints[j].X_parent_joint.linear() * joints[j].axis);
+  }
+  double bound = 0.0, signed_sum = 0.0, abs_sum = 0.0;
+  bool parallel = true;
+  for (size_t m = 0; m < chain.size(); ++m) {
+    parallel = parallel && axes[m].cross(axes[0]).norm() < 1e-9;
+    signed_sum += rates[m] * (axes[m].dot(axes[0]) > 0 ? 1.0 : -1.0);
+    abs_sum += std::abs(rates[m]);
+    const double p = parallel ? std::abs(signed_sum) : abs_sum;
+    bound += p * (m + 1 < chain.size() ? chainOffset(hand, chain[m + 1], chain[m]) : linkRadius(hand, chain[m], link));
+  }
+  return bound;
+}
+
 // Only prismatic and fixed joints between the link and the root: the link never turns.
 bool translatingChainToRoot(const Hand& hand, int link) {
   for (int l = link; l > 0;) {
@@ -300,9 +340,11 @@ GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity
         m.v_open.push_back(v_open[j]);
         m.v_closed.push_back(v_closed[j]);
       }
+      const auto X_open = hand.linkPosesFromJoints(v_open);
       for (size_t l = 0; l < hand.links().size(); ++l) {
         double b = 0.0;
         bool moves = false;
+        std::vector<std::pair<int, double>> chain;  // (joint, rate): the mover's joints above l
         for (size_t i = 0; i < js.size(); ++i)
           if (isAncestorJoint(hand, js[i], static_cast<int>(l))) {
             moves = true;
@@ -310,8 +352,17 @@ GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity
             b += joints[js[i]].type == HandJoint::Type::Prismatic
                      ? rate
                      : rate * linkRadius(hand, js[i], static_cast<int>(l));
+            chain.push_back({js[i], m.v_closed[i] - m.v_open[i]});
           }
         if (moves) {
+          // Root to leaf: an ancestor of another joint of the chain comes first.
+          std::sort(chain.begin(), chain.end(), [&](const auto& x, const auto& y) {
+            return x.first != y.first && isAncestorJoint(hand, x.first, joints[y.first].child_link);
+          });
+          std::vector<int> cj;
+          std::vector<double> cr;
+          for (const auto& [j, r] : chain) cj.push_back(j), cr.push_back(r);
+          b = std::min(b, chainSpeedBound(hand, cj, cr, static_cast<int>(l), X_open));
           m.links.push_back(static_cast<int>(l));
           m.link_speed.push_back(std::max(b, 1e-9));
         }
@@ -461,6 +512,12 @@ std::optional<quality::QualityResult> GraspEvaluator::score(const std::vector<Gr
     if (error) *error = e.what();
     return std::nullopt;
   }
+}
+
+double GraspEvaluator::moverLinkSpeed(int k, int link) const {
+  const Mover& m = movers_.at(static_cast<std::size_t>(k));
+  const auto it = std::find(m.links.begin(), m.links.end(), link);
+  return it == m.links.end() ? 0.0 : m.link_speed[static_cast<std::size_t>(it - m.links.begin())];
 }
 
 double GraspEvaluator::jawWidth(const Eigen::Ref<const Eigen::VectorXd>& q) const {

@@ -239,6 +239,14 @@ class GraspEvaluator {
                                               unsigned metrics, std::string* error = nullptr,
                                               const ScoringOverrides* overrides = nullptr) const;
 
+  /// The closing motions, one per actuated joint (two for an opposed prismatic pair): mover k
+  /// moves `moverJoints(k)` linearly from the open to the closed values as t goes 0 -> 1, and no
+  /// point of link l moves faster than moverLinkSpeed(k, l) [m per unit t] whatever the other
+  /// joints' values (0: the mover does not move the link). Conservative advancement steps by it.
+  int moverCount() const { return static_cast<int>(movers_.size()); }
+  const std::vector<int>& moverJoints(int k) const { return movers_[k].joints; }
+  double moverLinkSpeed(int k, int link) const;
+
   const Hand& hand() const { return hand_; }
   const geometry::ObjectProximity& object() const { return object_; }
   const quality::WrenchOptions& wrenchOptions() const { return wrench_options_; }
