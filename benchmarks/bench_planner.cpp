@@ -8,10 +8,9 @@
 //    (examples/hands/linkage_gripper.json, in the repository) 256), num_grasps 10, seed 1. Rate = candidates_evaluated / search_time_s
 //    (setup: mass properties, BVHs, surface pool and OMPL space, is left out and reported apart).
 //    The three-finger hand closes three revolute fingers by conservative advancement, about
-//    100 candidates/s on these scans, so 4000 candidates would take ~40 s per run: its default
-//    budget is 8 batches, all in the first round (rounds after the first refine near the best
-//    grasps, whose candidates close more often and run slower); `--candidates 20000,4000`
-//    measures that.
+//    1,000-1,300 candidates/s on these scans (README "Planner benchmarks"): its default budget
+//    is 8 batches, all in the first round (rounds after the first refine near the best grasps,
+//    whose candidates close more often and run slower); `--candidates 20000,4000` measures that.
 //    Threads 1 and 2 run interleaved (1,2,1,2,... --reps times each: registration order, so a
 //    load spike on this shared machine hits both alike); Google Benchmark reports wall time
 //    (UseRealTime) and process CPU time (all threads) of each call. For one seed the output does
