@@ -97,12 +97,23 @@ struct Settings {
 Settings settings;
 
 const std::vector<std::string> kHands = {"parallel-jaw", "three-finger"};
-// Mesh hands (tests/hands configs on ../shared/hands, when present): as configured (hull proxies
-// of the mesh links in the search) and, on the first rate object, with "collision_proxy": "none"
-// (the meshes throughout: the reference of the same run).
-const std::vector<std::string> kMeshHands = {"franka", "allegro", "linkage"};
-// Hands without mesh links have no "-mesh" reference (the project's linkage gripper: boxes).
-bool hasMeshReference(const std::string& name) { return name != "linkage"; }
+// URDF hands, by benchmark name: the config (source-relative) and the ../shared/hands folder it
+// needs. Mesh hands run as configured (hull proxies of the mesh links in the search) and, on the
+// first rate object, with "collision_proxy": "none" (NAME-mesh: the meshes throughout, the
+// reference of the same run); a hand in the repository (no shared folder: the linkage gripper,
+// boxes) has no mesh links, so no reference.
+struct ConfigHand {
+  std::string name, config, shared_folder;
+};
+const std::vector<ConfigHand> kConfigHands = {
+    {"franka", "tests/hands/franka_hand.json", "franka_panda_hand"},
+    {"allegro", "tests/hands/allegro_hand.json", "allegro_hand"},
+    {"linkage", "examples/hands/linkage_gripper.json", ""}};
+const std::vector<std::string> kMeshHands = [] {
+  std::vector<std::string> names;
+  for (const ConfigHand& h : kConfigHands) names.push_back(h.name);
+  return names;
+}();
 constexpr const char* kMeshReference = "-mesh";
 const std::vector<std::string> kRateObjects = {"006_mustard_bottle", "005_tomato_soup_can",
                                                "035_power_drill"};
@@ -111,19 +122,24 @@ constexpr std::uint64_t kSeed = 1;
 
 std::string ycbRoot() { return std::string(GRASPSYNTH_SOURCE_DIR) + "/../shared/meshes/ycb-like"; }
 
-std::string meshHandConfig(const std::string& name) {
-  const std::string base = name.substr(0, name.find('-'));
-  if (base == "linkage") return std::string(GRASPSYNTH_SOURCE_DIR) + "/examples/hands/linkage_gripper.json";
-  return std::string(GRASPSYNTH_SOURCE_DIR) + "/tests/hands/" + base + "_hand.json";
-}
 bool isMeshHand(const std::string& name) { return name != "parallel-jaw" && name != "three-finger"; }
+// The table entry of NAME or NAME-mesh.
+const ConfigHand& configHand(const std::string& name) {
+  const std::string base = name.substr(0, name.find('-'));
+  for (const ConfigHand& h : kConfigHands)
+    if (h.name == base) return h;
+  throw std::invalid_argument("bench_planner: no hand " + name);
+}
+std::string meshHandConfig(const std::string& name) {
+  return std::string(GRASPSYNTH_SOURCE_DIR) + "/" + configHand(name).config;
+}
+bool hasMeshReference(const std::string& name) { return !configHand(name).shared_folder.empty(); }
 bool meshHandPresent(const std::string& name) {
-  if (!isMeshHand(name) || name.rfind("linkage", 0) == 0) return true;  // the linkage is in the repo
-  const std::string root = std::string(GRASPSYNTH_SOURCE_DIR) + "/../shared/hands/";
-  return fs::exists(root + (name.rfind("franka", 0) == 0 ? "franka_panda_hand" : "allegro_hand"));
+  if (!isMeshHand(name) || !hasMeshReference(name)) return true;
+  return fs::exists(std::string(GRASPSYNTH_SOURCE_DIR) + "/../shared/hands/" + configHand(name).shared_folder);
 }
 
-// A built-in hand by name; "franka", "allegro": the tests/hands configs; NAME-mesh: the same
+// A built-in hand by name; a kConfigHands name: its config; NAME-mesh: the same
 // with collision_proxy "none".
 const gp::Hand& hand(const std::string& name) {
   static std::map<std::string, gp::Hand> cache;

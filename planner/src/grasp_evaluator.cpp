@@ -269,22 +269,25 @@ double chainOffset(const Hand& hand, int from, int to) {
 // |P_m| is |sum r_k s_k| with the signs of the axes; else sum |r_k|. Much tighter than
 // sum |r_k| R_k when turns cancel (a linkage finger that keeps its orientation: Omega = 0).
 // +inf when a prismatic joint is in the chain (the caller keeps its other bound).
-double chainSpeedBound(const Hand& hand, const std::vector<int>& chain, const std::vector<double>& rates, int link,
+// `chain`: (joint, rate) pairs, root to leaf.
+double chainSpeedBound(const Hand& hand, const std::vector<std::pair<int, double>>& chain, int link,
                        const std::vector<Eigen::Isometry3d>& X_tcp_link) {
   const auto& joints = hand.joints();
   std::vector<Eigen::Vector3d> axes;
-  for (int j : chain) {
+  for (const auto& [j, rate] : chain) {
     if (joints[j].type == HandJoint::Type::Prismatic) return std::numeric_limits<double>::infinity();
     axes.push_back(X_tcp_link[joints[j].parent_link].linear() * joints[j].X_parent_joint.linear() * joints[j].axis);
   }
   double bound = 0.0, signed_sum = 0.0, abs_sum = 0.0;
   bool parallel = true;
   for (size_t m = 0; m < chain.size(); ++m) {
+    const double rate = chain[m].second;
     parallel = parallel && axes[m].cross(axes[0]).norm() < 1e-9;
-    signed_sum += rates[m] * (axes[m].dot(axes[0]) > 0 ? 1.0 : -1.0);
-    abs_sum += std::abs(rates[m]);
+    signed_sum += rate * (axes[m].dot(axes[0]) > 0 ? 1.0 : -1.0);
+    abs_sum += std::abs(rate);
     const double p = parallel ? std::abs(signed_sum) : abs_sum;
-    bound += p * (m + 1 < chain.size() ? chainOffset(hand, chain[m + 1], chain[m]) : linkRadius(hand, chain[m], link));
+    const int j = chain[m].first;
+    bound += p * (m + 1 < chain.size() ? chainOffset(hand, chain[m + 1].first, j) : linkRadius(hand, j, link));
   }
   return bound;
 }
@@ -359,10 +362,7 @@ GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity
           std::sort(chain.begin(), chain.end(), [&](const auto& x, const auto& y) {
             return x.first != y.first && isAncestorJoint(hand, x.first, joints[y.first].child_link);
           });
-          std::vector<int> cj;
-          std::vector<double> cr;
-          for (const auto& [j, r] : chain) cj.push_back(j), cr.push_back(r);
-          b = std::min(b, chainSpeedBound(hand, cj, cr, static_cast<int>(l), X_open));
+          b = std::min(b, chainSpeedBound(hand, chain, static_cast<int>(l), X_open));
           m.links.push_back(static_cast<int>(l));
           m.link_speed.push_back(std::max(b, 1e-9));
         }

@@ -741,14 +741,13 @@ double physicalGauge(const WrenchSet& physical, bool force, const ReferenceLimit
 // Largest s with s u in conv(W) for a force-closure W; negative when not force-closure.
 template <int D>
 double rayShoot(const Eigen::Ref<const Eigen::MatrixXd>& Wd, const Eigen::Ref<const Eigen::VectorXd>& ud) {
-  const Eigen::Matrix<double, D, Eigen::Dynamic> W = fixedRows<D>(Wd);
+  const std::vector<std::uint64_t>* keys = nullptr;
+  const Eigen::Matrix<double, D, Eigen::Dynamic>& W = fixedRowsOf<D>(Wd, keys);
   const Vec<D> u = ud;
   const double scale = wrenchScale(Wd);
-  std::vector<std::uint64_t> keys(W.cols());
-  for (std::size_t j = 0; j < keys.size(); ++j) keys[j] = j;
   InnerPolytope<D>& poly = workspace<D>(scale);
   const ConvSupport<D> support{W};
-  if (growToOrigin<D>(poly, support, W, keys, scale, Goal::Inside) <= 0) return -1.0;
+  if (growToOrigin<D>(poly, support, W, *keys, scale, Goal::Inside) <= 0) return -1.0;
   for (;;) {
     // The live facet the ray leaves P through.
     int hit = -1;
