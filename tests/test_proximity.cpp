@@ -119,6 +119,7 @@ TEST(Proximity, OwnTreeMatchesFclReference) {
   std::uniform_real_distribution<double> offset(-0.01, 0.03);
   int colliding = 0, separated = 0;
   std::vector<double> hull_errors;  // |distance(hull) - distance(box)|: FCL's GJK error
+  std::vector<double> gjk_excess;   // reference - own distance for capsules and cylinders
   for (const g::TriangleMesh& mesh : meshes) {
     const g::ObjectProximity own(mesh), reference(mesh, reference_options);
     g::SamplingOptions so;
@@ -155,7 +156,24 @@ TEST(Proximity, OwnTreeMatchesFclReference) {
           continue;
         }
         ++separated;
-        EXPECT_NEAR(da.distance, db.distance, 1e-12) << i << " " << shapes[k].typeName();
+        const g::Shape::Type type = shapes[k].type();
+        if (type == g::Shape::Type::Box || type == g::Shape::Type::Sphere) {
+          // The same per-triangle distance (FCL's GJK for boxes; closed form for spheres).
+          EXPECT_NEAR(da.distance, db.distance, 1e-12) << i << " " << shapes[k].typeName();
+        } else {
+          // Round shapes: closed form on the own tree, FCL's GJK in the reference, which stops
+          // long of the distance (its witness points are on the shapes: never short of it).
+          EXPECT_LE(da.distance, db.distance + 1e-12) << i << " " << shapes[k].typeName();
+          gjk_excess.push_back(db.distance - da.distance);
+          // The capsule's distance is that of its segment less the radius: distanceLowerBound
+          // computes it independently (segment-mesh distance on the tree); for the cylinder,
+          // which that capsule holds, it is a lower bound.
+          const double capsule = own.distanceLowerBound(shapes[k], X);
+          if (type == g::Shape::Type::Capsule)
+            EXPECT_NEAR(da.distance, capsule, 1e-12) << i;
+          else
+            EXPECT_GE(da.distance, capsule - 1e-12) << i;
+        }
         EXPECT_NEAR((da.p_object_on_object - da.p_object_on_shape).norm(), da.distance, 1e-6)
             << i << " " << shapes[k].typeName();
       }
@@ -167,6 +185,10 @@ TEST(Proximity, OwnTreeMatchesFclReference) {
   // Measured over 208 separated poses: 90 % agree to 1e-17, the worst by 8e-5 m (FCL's GJK).
   EXPECT_LE(hull_errors[hull_errors.size() * 9 / 10], 1e-9);
   EXPECT_LE(hull_errors.back(), 2e-4);
+  ASSERT_GT(gjk_excess.size(), 100u);
+  std::sort(gjk_excess.begin(), gjk_excess.end());
+  std::printf("GJK excess: median %.3g, max %.3g\n", gjk_excess[gjk_excess.size() / 2], gjk_excess.back());
+  EXPECT_LE(gjk_excess.back(), 1e-4);
 }
 
 // Box, capsule, cylinder, convex and mesh hand links at known distances from a unit cube.
@@ -196,6 +218,43 @@ TEST(Proximity, ShapeTypesClosedForm) {
     EXPECT_LT(object.distance(c.shape, X).distance, 0.0);
     EXPECT_GE(c.shape.boundingRadius(), c.half_extent_x);
   }
+}
+
+// Capsules and cylinders at random tilts above the top face of a unit cube (z = 0.5), their
+// nearest points over the face: the distance is the lowest point's height, for a capsule the
+// lower end of its segment less the radius, for a cylinder its centre less its support along -z.
+// To 1e-12: FCL's GJK, which the own tree used before, is off by ~1e-6 here (median).
+TEST(Proximity, RoundShapesAboveAFaceClosedForm) {
+  const g::ObjectProximity object(g::makeBox({1, 1, 1}));
+  const double r = 0.008, len = 0.04;
+  const g::Shape capsule = g::Shape::capsule(r, len), cylinder = g::Shape::cylinder(r, len);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> xy(-0.2, 0.2), height(1e-4, 0.02);
+  int exact_cylinders = 0;
+  for (int i = 0; i < 500; ++i) {
+    Eigen::Isometry3d X = randomRotation(rng);
+    const Eigen::Vector3d a = X.linear().col(2);  // the axis
+    const double gap = height(rng);
+    const double capsule_low = 0.5 * len * std::abs(a.z()) + r;
+    X.translation() = Eigen::Vector3d(xy(rng), xy(rng), 0.5 + gap + capsule_low);
+    EXPECT_NEAR(object.distance(capsule, X).distance, gap, 1e-12) << i;
+    // The cylinder's lowest point: its rim, r sqrt(1 - a_z^2) + (len / 2) |a_z| below the centre.
+    const double cylinder_low = r * std::sqrt(std::max(0.0, 1 - a.z() * a.z())) + 0.5 * len * std::abs(a.z());
+    const double expected = X.translation().z() - 0.5 - cylinder_low;
+    const g::DistanceResult d = object.distance(cylinder, X);
+    EXPECT_NEAR(d.distance, expected, 1e-4) << i;  // GJK where the rim is nearest
+    EXPECT_GE(d.distance, expected - 1e-12) << i;
+    // Lying flat (axis within 1e-3 rad of the face): the side is nearest, in closed form.
+    Eigen::Isometry3d flat = Eigen::Isometry3d::Identity();
+    flat.linear() = Eigen::AngleAxisd(1.5707963267948966, Eigen::Vector3d::UnitX()).toRotationMatrix() *
+                    Eigen::AngleAxisd(xy(rng), Eigen::Vector3d::UnitY()).toRotationMatrix();
+    flat.translation() = Eigen::Vector3d(xy(rng), xy(rng), 0.5 + gap + r);
+    if (std::abs(flat.linear().col(2).z()) < 1e-3) {
+      ++exact_cylinders;
+      EXPECT_NEAR(object.distance(cylinder, flat).distance, gap, 1e-12) << i;
+    }
+  }
+  EXPECT_GT(exact_cylinders, 400);
 }
 
 // Shapes touching the surface within FCL's GJK tolerance (which reports distance 0 and leaves

@@ -300,6 +300,55 @@ struct PlacedShape {
   }
 };
 
+// Exact distance from a placed sphere, capsule or cylinder to one triangle that it does not
+// intersect (distance() has checked for collision first), in closed form instead of GJK (which
+// converges slowly on round shapes and stops up to ~3e-5 m long of the distance):
+// - spheres, capsules: the closest points of the core point or segment and the triangle, less
+//   the radius;
+// - cylinders: the same for the capsule of the cylinder's axis and radius, which holds the
+//   cylinder and touches it along its side: exact when the segment's closest point is inside the
+//   segment (the shortest line is then perpendicular to the axis and meets the side) or the
+//   line is perpendicular to the axis anyway (an axis parallel to a face); otherwise (a cap or
+//   the rim nearest) a lower bound only.
+// operator() returns false where that does not settle it (the caller uses GJK), with `lower` a
+// lower bound of the distance (-inf when it has none). Boxes and hulls: measured slower than
+// GJK when their cheap exact cases (a face over a vertex, a vertex over a face) are tried
+// first, since most triangles near a pad are neither.
+class RoundTriangleDistance {
+ public:
+  RoundTriangleDistance(const Shape::Impl& si, const Eigen::Isometry3d& X) : si_(si) {
+    const Eigen::Vector3d axis = si.half_length * X.linear().col(2);
+    seg0_ = X.translation() - axis;
+    seg1_ = X.translation() + axis;
+  }
+
+  bool operator()(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                  double& lower, double& distance, Eigen::Vector3d& on_shape,
+                  Eigen::Vector3d& on_triangle) const {
+    lower = -std::numeric_limits<double>::infinity();
+    if (si_.type != Shape::Type::Sphere && si_.type != Shape::Type::Capsule &&
+        si_.type != Shape::Type::Cylinder)
+      return false;
+    double s;
+    Eigen::Vector3d p, q;
+    const double d = std::sqrt(internal::closestOnSegmentTriangle(seg0_, seg1_, v0, e1, e2, s, p, q));
+    lower = d - si_.radius;
+    // A cylinder's segment end is nearest where the shortest line, perpendicular to the axis
+    // (to 1e-9 rad: the point it meets is off the rim by r 1e-18), meets the rim.
+    if (!(lower > 0) || (si_.type == Shape::Type::Cylinder && !(s > 0 && s < 1) &&
+                         !(std::abs((q - p).dot(seg1_ - seg0_)) <= 1e-9 * d * (seg1_ - seg0_).norm())))
+      return false;
+    distance = lower;
+    on_triangle = q;
+    on_shape = p + si_.radius / d * (q - p);
+    return true;
+  }
+
+ private:
+  const Shape::Impl& si_;
+  Eigen::Vector3d seg0_, seg1_;
+};
+
 }  // namespace
 
 
@@ -479,6 +528,7 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
   // tolerance. Per triangle FCL's GJK (the solver and tolerance fcl::distance uses above).
   const Shape::Impl& si = shape.impl();
   const PlacedShape placed(si, X);
+  const RoundTriangleDistance exact(si, X);
   fcl::detail::GJKSolver_indep<double> solver;
   solver.gjk_tolerance = fcl::DistanceRequestd().distance_tolerance;
   const double tol = options.distance_tolerance;
@@ -490,13 +540,16 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
       },
       [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
         if (std::max(0.0, placed.triangleGap(v0, e1, e2)) + tol > best) return;
-        double d = -1;
+        double d = -1, lower;
         Eigen::Vector3d on_shape, on_triangle;
-        withFclShape(si, [&](const auto& fs) {
-          return solver.shapeTriangleDistance(fs, X, vertex(mesh, t, 0), vertex(mesh, t, 1),
-                                              vertex(mesh, t, 2), fcl::Transform3d::Identity(), &d,
-                                              &on_shape, &on_triangle);
-        });
+        if (!exact(v0, e1, e2, lower, d, on_shape, on_triangle)) {
+          if (std::max(0.0, lower) + tol > best) return;
+          withFclShape(si, [&](const auto& fs) {
+            return solver.shapeTriangleDistance(fs, X, vertex(mesh, t, 0), vertex(mesh, t, 1),
+                                                vertex(mesh, t, 2), fcl::Transform3d::Identity(), &d,
+                                                &on_shape, &on_triangle);
+          });
+        }
         if (d < best) {
           best = d;
           result.min_distance = d;

@@ -155,14 +155,48 @@ Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
-namespace {
+double closestOnSegmentTriangle(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                                const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                                const Eigen::Vector3d& e2, double& s, Eigen::Vector3d& on_segment,
+                                Eigen::Vector3d& on_triangle) {
+  double t;
+  if (TriangleBvh::rayTriangle(v0, e1, e2, p0, p1 - p0, 1.0, t)) {
+    s = t;
+    on_segment = on_triangle = p0 + t * (p1 - p0);
+    return 0.0;
+  }
+  const Eigen::Vector3d a = v0, b = v0 + e1, c = v0 + e2;
+  on_segment = p0;
+  on_triangle = closestOnTriangle(p0, a, b, c);
+  s = 0;
+  double best = (on_triangle - p0).squaredNorm();
+  const Eigen::Vector3d q1 = closestOnTriangle(p1, a, b, c);
+  if (const double d = (q1 - p1).squaredNorm(); d < best) {
+    best = d;
+    s = 1;
+    on_segment = p1;
+    on_triangle = q1;
+  }
+  for (const auto& [from, to] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) {
+    double si, ti;
+    if (const double d = closestOnSegments(p0, p1, from, to, si, ti); d < best) {
+      best = d;
+      s = si;
+      on_segment = p0 + si * (p1 - p0);
+      on_triangle = from + ti * (to - from);
+    }
+  }
+  return best;
+}
 
-// Squared distance between segments p1-q1 and p2-q2 (Ericson 5.1.9).
-double segmentSegmentDistance2(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
-                               const Eigen::Vector3d& p2, const Eigen::Vector3d& q2) {
+// Closest points of segments p1-q1 and p2-q2 (Ericson 5.1.9): p1 + s (q1 - p1) and
+// p2 + t (q2 - p2), s and t in [0, 1]; returns the squared distance.
+double closestOnSegments(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+                         const Eigen::Vector3d& p2, const Eigen::Vector3d& q2, double& s, double& t) {
   const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0, t = 0;
+  s = 0;
+  t = 0;
   constexpr double kEps = 1e-300;
   if (a <= kEps && e <= kEps) return r.squaredNorm();
   if (a <= kEps) {
@@ -187,21 +221,17 @@ double segmentSegmentDistance2(const Eigen::Vector3d& p1, const Eigen::Vector3d&
   return (p1 + s * d1 - (p2 + t * d2)).squaredNorm();
 }
 
+namespace {
+
 // Squared distance between segment p0-p1 and triangle (v0, v0 + e1, v0 + e2): 0 when the
 // segment crosses the triangle, else the smallest of the endpoint-triangle and
 // segment-edge distances (where the closest pair of a disjoint segment and triangle lies).
 double segmentTriangleDistance2(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
                                 const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                                 const Eigen::Vector3d& e2) {
-  double t;
-  if (TriangleBvh::rayTriangle(v0, e1, e2, p0, p1 - p0, 1.0, t)) return 0.0;
-  const Eigen::Vector3d a = v0, b = v0 + e1, c = v0 + e2;
-  double best = (closestOnTriangle(p0, a, b, c) - p0).squaredNorm();
-  best = std::min(best, (closestOnTriangle(p1, a, b, c) - p1).squaredNorm());
-  best = std::min(best, segmentSegmentDistance2(p0, p1, a, b));
-  best = std::min(best, segmentSegmentDistance2(p0, p1, b, c));
-  best = std::min(best, segmentSegmentDistance2(p0, p1, c, a));
-  return best;
+  double s;
+  Eigen::Vector3d on_segment, on_triangle;
+  return closestOnSegmentTriangle(p0, p1, v0, e1, e2, s, on_segment, on_triangle);
 }
 
 }  // namespace

@@ -141,6 +141,19 @@ void TriangleBvh::all(const Eigen::Vector3d& origin, const Eigen::Vector3d& dire
 Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                   const Eigen::Vector3d& b, const Eigen::Vector3d& c);
 
+/// Closest points p1 + s (q1 - p1) and p2 + t (q2 - p2) of two segments, s, t in [0, 1]
+/// (Ericson 5.1.9); returns their squared distance.
+double closestOnSegments(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+                         const Eigen::Vector3d& p2, const Eigen::Vector3d& q2, double& s, double& t);
+
+/// Closest points of the segment p0-p1 and the triangle (v0, v0 + e1, v0 + e2): on_segment =
+/// p0 + s (p1 - p0), on_triangle; returns their squared distance (0 when the segment crosses
+/// the triangle; then both points are the crossing).
+double closestOnSegmentTriangle(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
+                                const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                                const Eigen::Vector3d& e2, double& s, Eigen::Vector3d& on_segment,
+                                Eigen::Vector3d& on_triangle);
+
 template <class Visit>
 void TriangleBvh::near(const Eigen::Vector3d& p, double radius, Visit&& visit) const {
   double bound2 = radius * radius;  // never lowered: every triangle within the radius counts
