@@ -150,7 +150,7 @@ TEST(Proximity, OwnTreeMatchesFclReference) {
         ASSERT_EQ(a.contacts, b.contacts) << i << " " << shapes[k].typeName();
         EXPECT_NEAR(a.depth, b.depth, 1e-12) << i << " " << shapes[k].typeName();
         const g::DistanceResult da = own.distance(shapes[k], X), db = reference.distance(shapes[k], X);
-        ASSERT_EQ(da.colliding, db.colliding);
+        ASSERT_EQ(da.colliding, db.colliding) << i << " " << shapes[k].typeName();
         if (da.colliding) {
           ++colliding;
           continue;

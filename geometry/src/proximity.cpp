@@ -311,7 +311,8 @@ struct PlacedShape {
 //   line is perpendicular to the axis anyway (an axis parallel to a face); otherwise (a cap or
 //   the rim nearest) a lower bound only.
 // operator() returns false where that does not settle it (the caller uses GJK), with `lower` a
-// lower bound of the distance (-inf when it has none). Boxes and hulls: measured slower than
+// lower bound of the distance (-inf when it has none); the distance it returns is <= 0 when a
+// sphere or capsule intersects the triangle. Boxes and hulls: measured slower than
 // GJK when their cheap exact cases (a face over a vertex, a vertex over a face) are tried
 // first, since most triangles near a pad are neither.
 class RoundTriangleDistance {
@@ -333,14 +334,17 @@ class RoundTriangleDistance {
     Eigen::Vector3d p, q;
     const double d = std::sqrt(internal::closestOnSegmentTriangle(seg0_, seg1_, v0, e1, e2, s, p, q));
     lower = d - si_.radius;
+    // Spheres and capsules: exact, also when <= 0 (they intersect; GJK can miss a shallow
+    // intersection of round shapes).
     // A cylinder's segment end is nearest where the shortest line, perpendicular to the axis
     // (to 1e-9 rad: the point it meets is off the rim by r 1e-18), meets the rim.
-    if (!(lower > 0) || (si_.type == Shape::Type::Cylinder && !(s > 0 && s < 1) &&
-                         !(std::abs((q - p).dot(seg1_ - seg0_)) <= 1e-9 * d * (seg1_ - seg0_).norm())))
+    if (si_.type == Shape::Type::Cylinder &&
+        (!(lower > 0) || (!(s > 0 && s < 1) &&
+                          !(std::abs((q - p).dot(seg1_ - seg0_)) <= 1e-9 * d * (seg1_ - seg0_).norm()))))
       return false;
     distance = lower;
     on_triangle = q;
-    on_shape = p + si_.radius / d * (q - p);
+    on_shape = d > 0 ? Eigen::Vector3d(p + si_.radius / d * (q - p)) : q;
     return true;
   }
 
@@ -564,9 +568,19 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
 DistanceResult ObjectProximity::distance(const Shape& shape,
                                          const Eigen::Isometry3d& X_object_shape) const {
   DistanceResult out;
-  // Collision first: the distance traversal is unsigned and slow when the shapes intersect (it
-  // cannot prune), while the collision query stops early.
-  const PenetrationResult pen = penetration(shape, X_object_shape, 4);
+  // Round shapes on the own tree: the closed-form distance (a lower bound where GJK takes over)
+  // is <= 0 at the first triangle the shape's core comes within its radius of, and stops the
+  // search there; a positive result is the distance of disjoint shapes, without a collision query.
+  const Shape::Type type = shape.type();
+  std::optional<fcl::DistanceResultd> round;
+  if (!impl_->useFcl(shape) &&
+      (type == Shape::Type::Sphere || type == Shape::Type::Capsule || type == Shape::Type::Cylinder)) {
+    round = impl_->rawDistance(shape, X_object_shape);
+    if (!(round->min_distance > 0)) round.reset();
+  }
+  // Otherwise collision first: the distance traversal is unsigned and slow when the shapes
+  // intersect (it cannot prune), while the collision query stops early.
+  const PenetrationResult pen = round ? PenetrationResult{} : penetration(shape, X_object_shape, 4);
   if (pen.colliding) {
     out.colliding = true;
     out.distance = -pen.depth;
@@ -575,7 +589,7 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
     out.triangle = pen.triangle;
     return out;
   }
-  const fcl::DistanceResultd result = impl_->rawDistance(shape, X_object_shape);
+  const fcl::DistanceResultd result = round ? *round : impl_->rawDistance(shape, X_object_shape);
   out.distance = std::max(0.0, result.min_distance);
   out.p_object_on_object = result.nearest_points[0];
   if (result.b1 >= 0 && result.b1 < impl_->mesh.triangles.cols()) out.triangle = result.b1;
