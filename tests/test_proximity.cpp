@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 
 namespace g = graspsynth::geometry;
@@ -569,14 +570,26 @@ TEST(Proximity, DistanceLowerBound) {
   std::mt19937_64 rng(21);
   std::normal_distribution<double> n(0.0, 1.0);
   int compared = 0;
+  std::map<int, int> exact_count;  // by shape type
   for (int i = 0; i < 600; ++i) {
     const g::Shape& shape = shapes[static_cast<std::size_t>(i) % shapes.size()];
     Eigen::Isometry3d X = randomRotation(rng);
     X.translation() = Eigen::Vector3d(0, 0, 0.045) + 0.05 * Eigen::Vector3d(n(rng), n(rng), n(rng));
     const g::DistanceResult exact = object.distance(shape, X);
-    const double bound = object.distanceLowerBound(shape, X);
+    bool is_exact = false;
+    const double bound = object.distanceLowerBound(shape, X, std::numeric_limits<double>::infinity(), &is_exact);
     ASSERT_GE(bound, 0.0);
     ASSERT_LE(bound, std::max(0.0, exact.distance) + 1e-7) << i;
+    // Exact where it says so: spheres and capsules clear of the mug always, cylinders when
+    // their side is nearest; never boxes and hulls (separating-axis bounds).
+    const g::Shape::Type type = shape.type();
+    if (is_exact) {
+      ++exact_count[static_cast<int>(type)];
+      ASSERT_NEAR(bound, exact.distance, 1e-12) << i << " " << shape.typeName();
+    }
+    if (!exact.colliding && exact.distance > 0 && (type == g::Shape::Type::Sphere || type == g::Shape::Type::Capsule))
+      ASSERT_TRUE(is_exact) << i;
+    if (type == g::Shape::Type::Box || type == g::Shape::Type::Convex) ASSERT_FALSE(is_exact) << i;
     if (!exact.colliding && (shape.type() == g::Shape::Type::Sphere || shape.type() == g::Shape::Type::Capsule)) {
       // Reference: point distances (FCL, a 1e-7 m sphere) at 201 points of the segment, minus
       // the radius (FCL's own capsule distance is up to ~3e-5 m long: GJK on a curved shape).
@@ -597,6 +610,9 @@ TEST(Proximity, DistanceLowerBound) {
     ASSERT_GE(capped, 0.5 * bound - 1e-12) << i;
   }
   EXPECT_GT(compared, 100);
+  EXPECT_GT(exact_count[static_cast<int>(g::Shape::Type::Sphere)], 50);
+  EXPECT_GT(exact_count[static_cast<int>(g::Shape::Type::Capsule)], 50);
+  EXPECT_GT(exact_count[static_cast<int>(g::Shape::Type::Cylinder)], 10);
 }
 
 TEST(Proximity, Contains) {

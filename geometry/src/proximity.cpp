@@ -622,7 +622,8 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
 
 double ObjectProximity::distanceLowerBound(const Shape& shape,
                                           const Eigen::Isometry3d& X_object_shape,
-                                          double cap) const {
+                                          double cap, bool* exact) const {
+  if (exact) *exact = false;
   const Shape::Impl& si = shape.impl();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::Zero();  // shape frame
   double radius = si.bounding_radius;
@@ -648,8 +649,14 @@ double ObjectProximity::distanceLowerBound(const Shape& shape,
       break;
   }
   const Eigen::Vector3d c = X_object_shape * centre, a = X_object_shape.linear() * axis;
-  const double d = impl_->rays.segmentDistance(c - a, c + a, cap + radius);
+  double s = 0;
+  const double d = impl_->rays.segmentDistance(c - a, c + a, cap + radius, &s);
   const double capsule = std::max(0.0, d - radius);
+  // The capsule is the shape (RoundTriangleDistance: the same closed form as distance()), or
+  // holds a cylinder that it touches along the side nearest an inner point of the axis.
+  if (exact && capsule > 0 && capsule < cap && !impl_->useFcl(shape))
+    *exact = si.type == Shape::Type::Sphere || si.type == Shape::Type::Capsule ||
+             (si.type == Shape::Type::Cylinder && s > 0 && s < 1);
   // Within kExactDistanceBelow the capsule would send the caller to the exact distance, yet it
   // is loose for flat shapes (a box pad's half-diagonal against its half-thickness: millimetres).
   // The separating-axis gap of the shape itself to each triangle (object and shape axes) is a

@@ -221,23 +221,9 @@ double closestOnSegments(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
   return (p1 + s * d1 - (p2 + t * d2)).squaredNorm();
 }
 
-namespace {
-
-// Squared distance between segment p0-p1 and triangle (v0, v0 + e1, v0 + e2): 0 when the
-// segment crosses the triangle, else the smallest of the endpoint-triangle and
-// segment-edge distances (where the closest pair of a disjoint segment and triangle lies).
-double segmentTriangleDistance2(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
-                                const Eigen::Vector3d& e2) {
-  double s;
-  Eigen::Vector3d on_segment, on_triangle;
-  return closestOnSegmentTriangle(p0, p1, v0, e1, e2, s, on_segment, on_triangle);
-}
-
-}  // namespace
 
 double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                    double cap) const {
+                                    double cap, double* s_nearest) const {
   const Eigen::Vector3d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
   const Eigen::Vector3d d = p1 - p0;
   const double dd = d.squaredNorm();
@@ -265,7 +251,13 @@ double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vect
                                     (tri.v0 + tri.e2 - c).squaredNorm()});
         const double gap = distanceTo(c) - std::sqrt(r2);
         if (gap > 0 && gap * gap >= best2) return;
-        best2 = std::min(best2, segmentTriangleDistance2(p0, p1, tri.v0, tri.e1, tri.e2));
+        double s_at;
+        Eigen::Vector3d on_segment, on_triangle;
+        const double d2 = closestOnSegmentTriangle(p0, p1, tri.v0, tri.e1, tri.e2, s_at, on_segment, on_triangle);
+        if (d2 < best2) {
+          best2 = d2;
+          if (s_nearest) *s_nearest = s_at;
+        }
       });
   return std::sqrt(best2);
 }

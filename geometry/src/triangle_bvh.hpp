@@ -40,8 +40,11 @@ class TriangleBvh {
                                                    Leaf&& leaf) const;
 
   /// Distance from the segment p0-p1 to the nearest triangle (0 when one intersects it), or
-  /// `cap` when every triangle is at least that far (the search prunes beyond it).
-  double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double cap) const;
+  /// `cap` when every triangle is at least that far (the search prunes beyond it). `s`, when
+  /// given and the result is below cap, gets the segment parameter of the nearest point
+  /// (p0 + s (p1 - p0), s in [0, 1]).
+  double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double cap,
+                         double* s = nullptr) const;
 
   /// Calls visit(triangle) for every triangle within `radius` of point p, in no order.
   template <class Visit>

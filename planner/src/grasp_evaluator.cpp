@@ -428,13 +428,18 @@ double GraspEvaluator::linkDistance(int link, const std::vector<Eigen::Isometry3
 
 // Far from the object the cheap enclosing-capsule bound of ObjectProximity drives the
 // advancement (any lower bound keeps it conservative); within geometry::kExactDistanceBelow the
-// exact FCL distance takes over, so the stop test (<= stop_distance) is on the true distance.
+// exact distance takes over, so the stop test (<= stop_distance) is on the true distance. Where
+// the bound is the distance (spheres, capsules, a cylinder's side) it is that already.
 double GraspEvaluator::linkDistanceBound(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
                                          const Eigen::Isometry3d& X_object_tcp) const {
   double bound = std::numeric_limits<double>::infinity();
-  for (const LinkShape& s : shapesOf(link))
-    bound = std::min(bound, object_.distanceLowerBound(s.shape, X_object_tcp * X_tcp_link[link] * s.X_link_shape, bound));
-  if (bound > geometry::kExactDistanceBelow) return bound;
+  bool exact = false;  // the least bound is its shape's distance (then the link's too)
+  for (const LinkShape& s : shapesOf(link)) {
+    bool e;
+    const double b = object_.distanceLowerBound(s.shape, X_object_tcp * X_tcp_link[link] * s.X_link_shape, bound, &e);
+    if (b < bound) bound = b, exact = e;
+  }
+  if (exact || bound > geometry::kExactDistanceBelow) return bound;
   return linkDistance(link, X_tcp_link, X_object_tcp, nullptr, nullptr);
 }
 

@@ -162,9 +162,12 @@ class ObjectProximity {
   /// comes within kExactDistanceBelow, boxes, cylinders and convex shapes also get the largest
   /// separating-axis gap (object and shape axes) to the nearest triangle, used when it clears
   /// kExactDistanceBelow (a flat pad facing the surface: the distance itself). Results >= cap
-  /// only mean "at least cap" (the search prunes there).
+  /// only mean "at least cap" (the search prunes there). `exact`, when given, is set true when
+  /// the result is distance() itself, > 0 and below cap: for spheres and capsules, and for a
+  /// cylinder whose axis is nearest the surface at an inner point (its side is nearest).
   double distanceLowerBound(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
-                            double cap = std::numeric_limits<double>::infinity()) const;
+                            double cap = std::numeric_limits<double>::infinity(),
+                            bool* exact = nullptr) const;
 
   /// Collision with contacts and the largest penetration depth (max_contacts caps the work and
   /// the number of contact triangles the depth is taken over).
