@@ -80,6 +80,8 @@
 #include <thread>
 #include <vector>
 
+#include <sys/resource.h>
+
 namespace fs = std::filesystem;
 namespace g = graspsynth::geometry;
 namespace gp = graspsynth::planner;
@@ -461,6 +463,11 @@ void registerAll() {
 void printSummary() {
   std::printf("\nbench_planner: %d cores, 1-min load average %.2f at start, %.2f at the end\n",
               static_cast<int>(std::thread::hardware_concurrency()), load_at_start, loadAverage());
+  // One process runs every case: its peak is that of the largest (no case precomputes a field;
+  // an object's own tree is ~150 B per triangle).
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) == 0)
+    std::printf("Peak RSS of this run (all cases, one process): %.1f MiB\n", usage.ru_maxrss / 1024.0);
   if (!rate_order.empty()) {
     std::printf("Candidates per second (median over reps; search phase, wall; seed %llu; 1 and 2 threads interleaved)\n",
                 static_cast<unsigned long long>(kSeed));
