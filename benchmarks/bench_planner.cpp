@@ -8,7 +8,7 @@
 //    (examples/hands/linkage_gripper.json, in the repository) 256), num_grasps 10, seed 1. Rate = candidates_evaluated / search_time_s
 //    (setup: mass properties, BVHs, surface pool and OMPL space, is left out and reported apart).
 //    The three-finger hand closes three revolute fingers by conservative advancement, about
-//    1,000-1,300 candidates/s on these scans (README "Planner benchmarks"): its default budget
+//    2,800-3,300 candidates/s (one thread) on these scans (README "Planner benchmarks"): its default budget
 //    is 8 batches, all in the first round (rounds after the first refine near the best grasps,
 //    whose candidates close more often and run slower); `--candidates 20000,4000` measures that.
 //    Threads 1 and 2 run interleaved (1,2,1,2,... --reps times each: registration order, so a
@@ -92,7 +92,7 @@ namespace {
 struct Settings {
   int reps = 5;
   long jaw_candidates = 20000;    // parallel-jaw rate budget
-  long other_candidates = 256;    // three-finger rate budget (~100 cand/s: 4000 take ~40 s)
+  long other_candidates = 256;    // three-finger rate budget (the first round alone; see the comment at the top)
   std::vector<long> first_budgets = {64, 512, 5000};
   long check_candidates = 5000;   // checks/ budget
 };
