@@ -300,9 +300,9 @@ struct PlacedShape {
   }
 };
 
-// Exact distance from a placed sphere, capsule or cylinder to one triangle that it does not
-// intersect (distance() has checked for collision first), in closed form instead of GJK (which
-// converges slowly on round shapes and stops up to ~3e-5 m long of the distance):
+// Exact distance from a placed sphere, capsule or cylinder to one triangle, in closed form
+// instead of GJK (which converges slowly on round shapes: up to 5e-5 m long of the distance, and
+// it once missed a 3 um overlap of a capsule):
 // - spheres, capsules: the closest points of the core point or segment and the triangle, less
 //   the radius;
 // - cylinders: the same for the capsule of the cylinder's axis and radius, which holds the
