@@ -543,9 +543,9 @@ TEST(Proximity, DistanceLowerBoundClosedForm) {
   EXPECT_NEAR(cube.distanceLowerBound(g::Shape::sphere(0.1), at({0.8, 0.9, 0.5})), std::hypot(0.3, 0.4) - 0.1, 1e-12);
   EXPECT_EQ(cube.distanceLowerBound(g::Shape::sphere(0.1), at({0.55, 0, 0})), 0.0);
   EXPECT_EQ(cube.distanceLowerBound(g::Shape::capsule(0.01, 2.0), at({0, 0, 0})), 0.0);  // crosses two faces
-  // Box: its longest axis with the half-diagonal of the others (0.05 x 0.1 x 0.4 box, z up).
-  EXPECT_NEAR(cube.distanceLowerBound(g::Shape::box({0.1, 0.2, 0.8}), at({0.8, 0, 0})),
-              0.3 - std::hypot(0.05, 0.1), 1e-12);
+  // Box: its longest axis with the half-diagonal of the others (0.05 x 0.1 x 0.4 box, z up)
+  // gives 0.3 - hypot(0.05, 0.1); the separating axis x gives more, the distance 0.25 itself.
+  EXPECT_NEAR(cube.distanceLowerBound(g::Shape::box({0.1, 0.2, 0.8}), at({0.8, 0, 0})), 0.25, 1e-12);
   // A pad (thin along x) 2 mm off the +x face: its capsule (half-diagonal 12.5 mm) touches the
   // face, the separating axis x gives the distance; 0.4 mm off, below kExactDistanceBelow, the
   // capsule's 0 (the caller then asks for the exact distance).

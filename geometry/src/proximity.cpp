@@ -657,26 +657,27 @@ double ObjectProximity::distanceLowerBound(const Shape& shape,
   if (exact && capsule > 0 && capsule < cap && !impl_->useFcl(shape))
     *exact = si.type == Shape::Type::Sphere || si.type == Shape::Type::Capsule ||
              (si.type == Shape::Type::Cylinder && s > 0 && s < 1);
-  // Within kExactDistanceBelow the capsule would send the caller to the exact distance, yet it
-  // is loose for flat shapes (a box pad's half-diagonal against its half-thickness: millimetres).
-  // The separating-axis gap of the shape itself to each triangle (object and shape axes) is a
-  // lower bound too, cheap on the same tree: when it clears kExactDistanceBelow it is the bound.
-  // Spheres and capsules are their own capsule; meshes go through FCL.
-  if (capsule > kExactDistanceBelow || capsule >= cap || si.type == Shape::Type::Sphere ||
-      si.type == Shape::Type::Capsule || impl_->useFcl(shape))
+  // The capsule is loose for flat shapes (a box pad's half-diagonal against its half-thickness:
+  // millimetres), which shortens the advancement's steps and, within kExactDistanceBelow, sends
+  // the caller to the exact distance. The separating-axis gap of the shape itself to each
+  // triangle (object and shape axes) is a lower bound too, cheap on the same tree: where it is
+  // larger it is the bound. Spheres and capsules are their own capsule; meshes go through FCL.
+  if (capsule >= cap || si.type == Shape::Type::Sphere || si.type == Shape::Type::Capsule ||
+      impl_->useFcl(shape) || (exact && *exact))
     return capsule;
   const PlacedShape placed(si, X_object_shape);
-  // Pruned at the cap only above kExactDistanceBelow, so that a stop at that floor always means
-  // "some triangle is nearer than it".
-  double best = cap > kExactDistanceBelow ? cap : std::numeric_limits<double>::infinity();
+  // Only a gap above the capsule's (and above kExactDistanceBelow) improves on it: the search
+  // stops once the best falls to that floor. Pruned at the cap only above the floor, so that a
+  // stop there always means "some triangle is nearer than it".
+  const double floor = std::max(capsule, kExactDistanceBelow);
+  double best = cap > floor ? cap : std::numeric_limits<double>::infinity();
   impl_->rays.nearest(
-      best, kExactDistanceBelow,
+      best, floor,
       [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return std::max(0.0, placed.boxGap(lo, hi)); },
       [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
         best = std::min(best, std::max(0.0, placed.triangleGap(v0, e1, e2)));
       });
-  // The search stops early once best <= kExactDistanceBelow: then only the capsule is known.
-  return best > kExactDistanceBelow ? std::max(capsule, best) : capsule;
+  return best > floor ? std::max(capsule, best) : capsule;
 }
 
 std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,

@@ -158,10 +158,11 @@ class ObjectProximity {
   /// the shape (the shape itself for spheres and capsules; a cylinder's axis with its radius; a
   /// box's longest axis with the half-diagonal of the other two; for convex and mesh shapes a
   /// capsule along the principal axis of their points),
-  /// 0 when that capsule touches the surface, on the library's AABB tree. Where that capsule
-  /// comes within kExactDistanceBelow, boxes, cylinders and convex shapes also get the largest
-  /// separating-axis gap (object and shape axes) to the nearest triangle, used when it clears
-  /// kExactDistanceBelow (a flat pad facing the surface: the distance itself). Results >= cap
+  /// 0 when that capsule touches the surface, on the library's AABB tree. Boxes, cylinders
+  /// and convex shapes (unless the capsule is already their distance) also get the largest
+  /// separating-axis gap (object and shape axes) to the nearest triangle, used when it exceeds
+  /// both the capsule's and kExactDistanceBelow (a flat pad facing the surface: the distance
+  /// itself, where the capsule, half a diagonal wide, may touch already). Results >= cap
   /// only mean "at least cap" (the search prunes there). `exact`, when given, is set true when
   /// the result is distance() itself, > 0 and below cap: for spheres and capsules, and for a
   /// cylinder whose axis is nearest the surface at an inner point (its side is nearest).
