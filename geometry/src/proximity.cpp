@@ -310,11 +310,16 @@ struct PlacedShape {
 //   segment (the shortest line is then perpendicular to the axis and meets the side) or the
 //   line is perpendicular to the axis anyway (an axis parallel to a face); otherwise (a cap or
 //   the rim nearest) a lower bound only.
-// operator() returns false where that does not settle it (the caller uses GJK), with `lower` a
-// lower bound of the distance (-inf when it has none); the distance it returns is <= 0 when a
+// For round shapes only (isRound). operator() returns false where that does not settle it (the
+// caller uses GJK), with `lower` a lower bound of the distance; the distance it returns is <= 0 when a
 // sphere or capsule intersects the triangle. Boxes and hulls: measured slower than
 // GJK when their cheap exact cases (a face over a vertex, a vertex over a face) are tried
 // first, since most triangles near a pad are neither.
+// Shapes with a core point or segment and a radius: the closed-form distances below.
+bool isRound(Shape::Type type) {
+  return type == Shape::Type::Sphere || type == Shape::Type::Capsule || type == Shape::Type::Cylinder;
+}
+
 class RoundTriangleDistance {
  public:
   RoundTriangleDistance(const Shape::Impl& si, const Eigen::Isometry3d& X) : si_(si) {
@@ -326,10 +331,6 @@ class RoundTriangleDistance {
   bool operator()(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                   double& lower, double& distance, Eigen::Vector3d& on_shape,
                   Eigen::Vector3d& on_triangle) const {
-    lower = -std::numeric_limits<double>::infinity();
-    if (si_.type != Shape::Type::Sphere && si_.type != Shape::Type::Capsule &&
-        si_.type != Shape::Type::Cylinder)
-      return false;
     double s;
     Eigen::Vector3d p, q;
     const double d = std::sqrt(internal::closestOnSegmentTriangle(seg0_, seg1_, v0, e1, e2, s, p, q));
@@ -532,6 +533,7 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
   // tolerance. Per triangle FCL's GJK (the solver and tolerance fcl::distance uses above).
   const Shape::Impl& si = shape.impl();
   const PlacedShape placed(si, X);
+  const bool round = isRound(si.type);
   const RoundTriangleDistance exact(si, X);
   fcl::detail::GJKSolver_indep<double> solver;
   solver.gjk_tolerance = fcl::DistanceRequestd().distance_tolerance;
@@ -544,9 +546,9 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
       },
       [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
         if (std::max(0.0, placed.triangleGap(v0, e1, e2)) + tol > best) return;
-        double d = -1, lower;
+        double d = -1, lower = -std::numeric_limits<double>::infinity();
         Eigen::Vector3d on_shape, on_triangle;
-        if (!exact(v0, e1, e2, lower, d, on_shape, on_triangle)) {
+        if (!round || !exact(v0, e1, e2, lower, d, on_shape, on_triangle)) {
           if (std::max(0.0, lower) + tol > best) return;
           withFclShape(si, [&](const auto& fs) {
             return solver.shapeTriangleDistance(fs, X, vertex(mesh, t, 0), vertex(mesh, t, 1),
@@ -573,8 +575,7 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
   // search there; a positive result is the distance of disjoint shapes, without a collision query.
   const Shape::Type type = shape.type();
   std::optional<fcl::DistanceResultd> round;
-  if (!impl_->useFcl(shape) &&
-      (type == Shape::Type::Sphere || type == Shape::Type::Capsule || type == Shape::Type::Cylinder)) {
+  if (!impl_->useFcl(shape) && isRound(type)) {
     round = impl_->rawDistance(shape, X_object_shape);
     if (!(round->min_distance > 0)) round.reset();
   }
