@@ -3,6 +3,7 @@
 // long bar must drop (its pads resist the 1.2 N m of the bar's weight only by torsion, 0.35 N m
 // at 70 N). Simulated time only: nothing here depends on the machine's speed. Skipped, with a
 // message, when built without MuJoCo; the command's bad-input lines are tested either way.
+#include "graspsynth/core/error.hpp"
 #include "graspsynth/geometry/mass_properties.hpp"
 #include "graspsynth/geometry/primitives.hpp"
 #include "graspsynth/io/grasps_file.hpp"
@@ -102,6 +103,49 @@ TEST(Validate, OffCentreGraspOnALongBarDrops) {
     if (p.name == "gravity +z" || p.name == "gravity -z") {
       EXPECT_FALSE(p.held) << p.name;
     }
+}
+
+TEST(Validate, ThinPlatePinchHolds) {
+  // A 2 mm plate pinched across its thickness. A fingertip closing at metres per second (the
+  // motor's force on a 50 g finger) passes through it within a step or two; closing at
+  // closing_speed it stops on the faces and holds.
+  const geometry::TriangleMesh plate = geometry::makeBox(Eigen::Vector3d(0.06, 0.002, 0.06));
+  const io::GraspsFile f = jawGrasp(plate, 0.0, 0.05);
+  ASSERT_EQ(f.grasps.size(), 1u);
+  const planner::Hand hand = planner::loadHand("parallel-jaw");
+  sim::ValidateOptions o;
+  o.shake = false;
+  const sim::ValidationResult r = sim::validateGrasps(hand, plate, f, o);
+  EXPECT_TRUE(r.grasps[0].held_gravity) << r.grasps[0].failed;
+  EXPECT_LT(r.grasps[0].settle_shift, 0.01);
+  // The same grasp closed at 3.5 m/s (grip force over the former 20 N s/m damping): ejected.
+  sim::ValidateOptions fast = o;
+  fast.closing_speed = 3.5;
+  EXPECT_FALSE(sim::validateGrasps(hand, plate, f, fast).grasps[0].held_gravity);
+  o.closing_speed = 0.0;
+  EXPECT_THROW(sim::validateGrasps(hand, plate, f, o), InputError);
+}
+
+TEST(Validate, PlannedPinchesOfAFoamBrickHold) {
+  // The shared foam brick (a V-HACD mesh of flat faces, 82 g at 400 kg/m^3): the planner's five
+  // best jaw grasps, every one with a gravity margin above 10, pinch it between flat faces at
+  // 70 N. Each pad presses as a patch (pad_cell): with one contact point per pad the brick
+  // pivoted on it and turned by more than 10 degrees under gravity along x.
+  const std::string mesh = std::string(GRASPSYNTH_SOURCE_DIR) + "/../shared/meshes/ycb-like/061_foam_brick/collision_vhacd.obj";
+  if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "../shared/meshes not found";
+  const std::string dir = scratch();
+  graspsynth::testing::CliResult r = graspsynth::testing::runGraspsynth(
+      "plan " + mesh + " --num-grasps 5 --robust-samples 0 --no-progress --out " + dir + "/brick.json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = graspsynth::testing::runGraspsynth("validate " + dir + "/brick.json --no-shake --out " + dir + "/brick_v.json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(dir + "/brick.json"));
+  const nlohmann::json v = nlohmann::json::parse(std::ifstream(dir + "/brick_v.json"));
+  ASSERT_EQ(v["grasps"].size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_GT(plan["grasps"][i]["gravity_margin"].get<double>(), 10.0);
+    EXPECT_TRUE(v["grasps"][i]["held_gravity"].get<bool>()) << "grasp " << i + 1 << ": " << v["grasps"][i]["failed"];
+  }
 }
 
 TEST(Validate, NonConvexPartBecomesAShell) {

@@ -81,14 +81,37 @@ Friction frictionOf(const planner::HandConfig& cfg) {
   return f;
 }
 
+// The lever of joint j: 1 for prismatic, for revolute the largest distance from the axis to a
+// contact on a link it moves (5 cm when none).
+double jointLever(const planner::Hand& hand, std::size_t j, const std::vector<Eigen::Isometry3d>& X,
+                  const Eigen::Isometry3d& X_object_tcp, const io::GraspRecord& grasp) {
+  const auto& joints = hand.joints();
+  const planner::HandJoint& jt = joints[j];
+  if (jt.type == planner::HandJoint::Type::Prismatic) return 1.0;
+  const Eigen::Isometry3d X_object_joint = X_object_tcp * X[static_cast<std::size_t>(jt.parent_link)] * jt.X_parent_joint;
+  const Eigen::Vector3d o = X_object_joint.translation();
+  const Eigen::Vector3d axis = (X_object_joint.linear() * jt.axis).normalized();
+  double lever = 0.0;
+  for (const planner::GraspContact& c : grasp.contacts) {
+    int l = hand.linkIndex(c.link);
+    bool below = false;
+    while (l > 0 && !below) {
+      const int pj = hand.links()[static_cast<std::size_t>(l)].parent_joint;
+      below = pj == static_cast<int>(j);
+      l = joints[static_cast<std::size_t>(pj)].parent_link;
+    }
+    if (!below) continue;
+    const Eigen::Vector3d r = c.point - o;
+    lever = std::max(lever, (r - r.dot(axis) * axis).norm());
+  }
+  return lever > 0 ? lever : 0.05;
+}
+
 // The generalized force of an actuated joint's motor: grip_force times, over the joint and its
-// mimics, |multiplier| x lever (1 for prismatic, for revolute the largest distance from the axis
-// to a contact on a link it moves; 5 cm when none), so each driven finger presses about
-// grip_force.
-double motorForce(const planner::Hand& hand, int actuated, const Eigen::VectorXd& values,
+// mimics, |multiplier| x lever, so each driven finger presses about grip_force.
+double motorForce(const planner::Hand& hand, int actuated, const std::vector<Eigen::Isometry3d>& X,
                   const Eigen::Isometry3d& X_object_tcp, const io::GraspRecord& grasp, double grip_force) {
   const auto& joints = hand.joints();
-  const std::vector<Eigen::Isometry3d> X = hand.linkPosesFromJoints(values);
   const int a = hand.actuated()[static_cast<std::size_t>(actuated)].joint;
   double total = 0.0;
   for (std::size_t j = 0; j < joints.size(); ++j) {
@@ -99,28 +122,7 @@ double motorForce(const planner::Hand& hand, int actuated, const Eigen::VectorXd
       cur = joints[static_cast<std::size_t>(cur)].mimic_of;
     }
     if (cur != a) continue;
-    const planner::HandJoint& jt = joints[j];
-    double lever = 1.0;
-    if (jt.type != planner::HandJoint::Type::Prismatic) {
-      const Eigen::Isometry3d X_object_joint = X_object_tcp * X[static_cast<std::size_t>(jt.parent_link)] * jt.X_parent_joint;
-      const Eigen::Vector3d o = X_object_joint.translation();
-      const Eigen::Vector3d axis = (X_object_joint.linear() * jt.axis).normalized();
-      lever = 0.0;
-      for (const planner::GraspContact& c : grasp.contacts) {
-        int l = hand.linkIndex(c.link);
-        bool below = false;
-        while (l > 0 && !below) {
-          const int pj = hand.links()[static_cast<std::size_t>(l)].parent_joint;
-          below = pj == static_cast<int>(j);
-          l = joints[static_cast<std::size_t>(pj)].parent_link;
-        }
-        if (!below) continue;
-        const Eigen::Vector3d r = c.point - o;
-        lever = std::max(lever, (r - r.dot(axis) * axis).norm());
-      }
-      if (!(lever > 0)) lever = 0.05;
-    }
-    total += std::abs(mult) * lever;
+    total += std::abs(mult) * jointLever(hand, j, X, X_object_tcp, grasp);
   }
   return grip_force * std::max(total, 1e-9);
 }
@@ -229,9 +231,25 @@ std::string mjcfModel(const planner::Hand& hand, const geometry::TriangleMesh& m
     for (const planner::LinkShape& s : links[static_cast<std::size_t>(l)].shapes) {
       const std::string at = poseAttrs(s.X_link_shape);
       switch (s.shape.type()) {
-        case geometry::Shape::Type::Box:
-          world << pad << "  <geom type=\"box\" size=\"" << vec3(s.shape.boxSize() / 2) << "\" " << at << hand_geom << "/>\n";
+        case geometry::Shape::Type::Box: {
+          // MuJoCo 2.2 gives one contact point per pair of convex geoms: a pad on a face would
+          // pivot on that point. A contact link's box is a grid of boxes of at most
+          // pad_cell (same volume), one contact each: the pad presses as a patch.
+          const Eigen::Vector3d size = s.shape.boxSize();
+          Eigen::Vector3i n = Eigen::Vector3i::Ones();
+          if (links[static_cast<std::size_t>(l)].contact)
+            for (int k = 0; k < 3; ++k) n[k] = std::clamp(static_cast<int>(std::ceil(size[k] / o.pad_cell - 1e-9)), 1, 8);
+          const Eigen::Vector3d cell = size.cwiseQuotient(n.cast<double>());
+          for (int i = 0; i < n[0]; ++i)
+            for (int j = 0; j < n[1]; ++j)
+              for (int k = 0; k < n[2]; ++k) {
+                const Eigen::Vector3d c = (Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5).cwiseProduct(cell) - size / 2);
+                Eigen::Isometry3d X = s.X_link_shape;
+                X.translate(c);
+                world << pad << "  <geom type=\"box\" size=\"" << vec3(cell / 2) << "\" " << poseAttrs(X) << hand_geom << "/>\n";
+              }
           break;
+        }
         case geometry::Shape::Type::Sphere:
           world << pad << "  <geom type=\"sphere\" size=\"" << num(s.shape.radius()) << "\" " << at << hand_geom << "/>\n";
           break;
@@ -273,7 +291,11 @@ std::string mjcfModel(const planner::Hand& hand, const geometry::TriangleMesh& m
               << vec3(jt.axis.normalized()) << "\"";
         if (jt.type != planner::HandJoint::Type::Continuous)
           world << " limited=\"true\" range=\"" << num(jt.lower) << " " << num(jt.upper) << "\"";
-        world << " damping=\"" << (slide ? "20" : "0.05") << "\" armature=\"0.001\"/>\n";
+        // Damping grip_force x lever^2 / closing_speed: pressed with grip_force, the joint's
+        // fingertip moves at most closing_speed (the motor's force is shared by the joint and
+        // its mimics, whose damping adds up the same way).
+        const double lever = jointLever(hand, j, X_tcp_link, grasp.X_object_tcp, grasp);
+        world << " damping=\"" << num(grip_force * lever * lever / o.closing_speed) << "\" armature=\"0.001\"/>\n";
         if (jt.mimic_of >= 0)
           equality << "    <joint joint1=\"j_" << jt.name << "\" joint2=\"j_" << joints[static_cast<std::size_t>(jt.mimic_of)].name
                    << "\" polycoef=\"" << num(jt.offset) << " " << num(jt.multiplier) << " 0 0 0\" " << solver << "/>\n";
@@ -288,7 +310,7 @@ std::string mjcfModel(const planner::Hand& hand, const geometry::TriangleMesh& m
   world << "    </body>\n";
   for (int i = 0; i < hand.dof(); ++i) {
     const planner::ActuatedJoint& a = hand.actuated()[static_cast<std::size_t>(i)];
-    const double F = motorForce(hand, i, values, grasp.X_object_tcp, grasp, grip_force);
+    const double F = motorForce(hand, i, X_tcp_link, grasp.X_object_tcp, grasp, grip_force);
     actuators << "    <motor name=\"m_" << a.name << "\" joint=\"j_" << a.name << "\" ctrllimited=\"true\" ctrlrange=\""
               << num(-F) << " " << num(F) << "\"/>\n";
   }

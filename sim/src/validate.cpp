@@ -50,6 +50,8 @@ void validate(const ValidateOptions& o) {
   positive(o.held_shift, "held_shift");
   positive(o.held_turn, "held_turn");
   positive(o.shell_thickness, "shell_thickness");
+  positive(o.closing_speed, "closing_speed");
+  positive(o.pad_cell, "pad_cell");
   if (!(o.shake_amplitude >= 0 && std::isfinite(o.shake_amplitude)))
     throw InputError("shake_amplitude", roundTrip(o.shake_amplitude) + " is invalid, expected a finite value >= 0");
   if (!(o.convex_fraction >= 0 && o.convex_fraction <= 1))
