@@ -233,12 +233,16 @@ std::string mjcfModel(const planner::Hand& hand, const geometry::TriangleMesh& m
       switch (s.shape.type()) {
         case geometry::Shape::Type::Box: {
           // MuJoCo 2.2 gives one contact point per pair of convex geoms: a pad on a face would
-          // pivot on that point. A contact link's box is a grid of boxes of at most
-          // pad_cell (same volume), one contact each: the pad presses as a patch.
+          // pivot on that point. A contact link's box is a grid of boxes of at most pad_cell
+          // (same volume) across its two longer sides, one contact each: the pad presses as a
+          // patch. Its thickness (the shortest side, the pad's normal) stays whole.
           const Eigen::Vector3d size = s.shape.boxSize();
           Eigen::Vector3i n = Eigen::Vector3i::Ones();
+          int thin;
+          size.minCoeff(&thin);
           if (links[static_cast<std::size_t>(l)].contact)
-            for (int k = 0; k < 3; ++k) n[k] = std::clamp(static_cast<int>(std::ceil(size[k] / o.pad_cell - 1e-9)), 1, 8);
+            for (int k = 0; k < 3; ++k)
+              if (k != thin) n[k] = std::clamp(static_cast<int>(std::ceil(size[k] / o.pad_cell - 1e-9)), 1, 8);
           const Eigen::Vector3d cell = size.cwiseQuotient(n.cast<double>());
           for (int i = 0; i < n[0]; ++i)
             for (int j = 0; j < n[1]; ++j)
