@@ -86,7 +86,8 @@ int runValidate(const ValidateCli& cli) {
                  {"gravity", options.gravity},         {"gravity_time", options.gravity_time},
                  {"shake", options.shake},             {"shake_time", options.shake_time},
                  {"shake_frequency", options.shake_frequency}, {"shake_amplitude", options.shake_amplitude},
-                 {"held_shift", options.held_shift},   {"held_turn", options.held_turn}};
+                 {"held_shift", options.held_shift},   {"held_turn", options.held_turn},
+                 {"closing_speed", options.closing_speed}, {"pad_cell", options.pad_cell}};
   json::OrderedJson grasps = json::OrderedJson::array();
   for (const sim::GraspValidation& g : r.grasps) {
     json::OrderedJson j;

@@ -5,6 +5,7 @@
 // message, when built without MuJoCo; the command's bad-input lines are tested either way.
 #include "graspsynth/core/error.hpp"
 #include "graspsynth/geometry/mass_properties.hpp"
+#include "graspsynth/geometry/mesh.hpp"
 #include "graspsynth/geometry/primitives.hpp"
 #include "graspsynth/io/grasps_file.hpp"
 #include "graspsynth/planner/grasp.hpp"
@@ -106,9 +107,8 @@ TEST(Validate, OffCentreGraspOnALongBarDrops) {
 }
 
 TEST(Validate, ThinPlatePinchHolds) {
-  // A 2 mm plate pinched across its thickness. A fingertip closing at metres per second (the
-  // motor's force on a 50 g finger) passes through it within a step or two; closing at
-  // closing_speed it stops on the faces and holds.
+  // A 2 mm plate pinched across its thickness: each pad presses as a patch (pad_cell) and holds
+  // it. One box per pad (one contact point each, pad_cell beyond the pad) lets it pivot and drop.
   const geometry::TriangleMesh plate = geometry::makeBox(Eigen::Vector3d(0.06, 0.002, 0.06));
   const io::GraspsFile f = jawGrasp(plate, 0.0, 0.05);
   ASSERT_EQ(f.grasps.size(), 1u);
@@ -118,12 +118,36 @@ TEST(Validate, ThinPlatePinchHolds) {
   const sim::ValidationResult r = sim::validateGrasps(hand, plate, f, o);
   EXPECT_TRUE(r.grasps[0].held_gravity) << r.grasps[0].failed;
   EXPECT_LT(r.grasps[0].settle_shift, 0.01);
-  // The same grasp closed at 3.5 m/s (grip force over the former 20 N s/m damping): ejected.
-  sim::ValidateOptions fast = o;
-  fast.closing_speed = 3.5;
-  EXPECT_FALSE(sim::validateGrasps(hand, plate, f, fast).grasps[0].held_gravity);
-  o.closing_speed = 0.0;
+  sim::ValidateOptions point = o;
+  point.pad_cell = 1.0;
+  EXPECT_FALSE(sim::validateGrasps(hand, plate, f, point).grasps[0].held_gravity);
+  o.pad_cell = 0.0;
   EXPECT_THROW(sim::validateGrasps(hand, plate, f, o), InputError);
+}
+
+TEST(Validate, ClosingFingersDoNotThrowTheObject) {
+  // The three-finger hand's five best grasps of the bundled cylinder: closing at closing_speed
+  // (0.05 m/s at the fingertips) moves the object by millimetres. At 3.5 m/s (a 20 N motor
+  // on lightly damped joints, the former model) fingers hit it hard enough to throw it
+  // decimetres before any gravity is applied.
+  const std::string dir = scratch();
+  graspsynth::testing::CliResult r = graspsynth::testing::runGraspsynth(
+      "plan " + std::string(GRASPSYNTH_SOURCE_DIR) + "/meshes/cylinder.obj --hand three-finger --max-candidates 1000 "
+      "--num-grasps 5 --robust-samples 0 --no-progress --out " + dir + "/cyl.json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const io::GraspsFile f = io::loadGraspsFile(dir + "/cyl.json");
+  ASSERT_EQ(f.grasps.size(), 5u);
+  const planner::Hand hand = planner::loadHand("three-finger");
+  const geometry::TriangleMesh mesh = geometry::loadMesh(std::string(GRASPSYNTH_SOURCE_DIR) + "/meshes/cylinder.obj");
+  sim::ValidateOptions o;
+  o.shake = false;
+  o.gravity_time = 0.01;  // the closing is what is tested
+  double slow = 0, fast = 0;
+  for (const sim::GraspValidation& v : sim::validateGrasps(hand, mesh, f, o).grasps) slow = std::max(slow, v.settle_shift);
+  o.closing_speed = 3.5;
+  for (const sim::GraspValidation& v : sim::validateGrasps(hand, mesh, f, o).grasps) fast = std::max(fast, v.settle_shift);
+  EXPECT_LT(slow, 0.01);
+  EXPECT_GT(fast, 0.05);
 }
 
 TEST(Validate, PlannedPinchesOfAFoamBrickHold) {
