@@ -42,12 +42,13 @@ struct ValidateOptions {
   double convex_fraction = 0.9;     ///< parts with volume / hull volume below this become shells
   int max_shell_triangles = 4000;
   double shell_thickness = 0.003;   ///< m
-  /// m/s: the fastest a fingertip closes (the actuated joints' damping; a real gripper's drive
-  /// closes at 0.02-0.15 m/s). Without it a finger 1 mm off the surface hits at ~1 m/s and a
-  /// thin part (a 1-2 mm blade) lets it through in one step.
+  /// m/s: about the fastest a fingertip closes (every moving joint damped by grip_force x
+  /// lever^2 / closing_speed; a real gripper's drive closes at 0.02-0.15 m/s). Lightly damped
+  /// fingers hit at metres per second: they threw objects or passed through a 1-2 mm blade.
   double closing_speed = 0.05;
-  /// m: a contact link's box collides as a grid of boxes at most this large (MuJoCo 2.2 gives
-  /// one contact per geom pair: a single box pad would touch a face at one point).
+  /// m: a contact link's box collides as a grid of boxes at most this large across its two
+  /// longer sides (MuJoCo 2.2 gives one contact per geom pair: a single box pad would touch a
+  /// face at one point and pivot on it).
   double pad_cell = 0.01;
   bool shake = true;
 };
