@@ -300,6 +300,11 @@ struct PlacedShape {
   }
 };
 
+// Shapes with a core point or segment and a radius: the closed-form distances below.
+bool isRound(Shape::Type type) {
+  return type == Shape::Type::Sphere || type == Shape::Type::Capsule || type == Shape::Type::Cylinder;
+}
+
 // Exact distance from a placed sphere, capsule or cylinder to one triangle, in closed form
 // instead of GJK (which converges slowly on round shapes: up to 5e-5 m long of the distance, and
 // it once missed a 3 um overlap of a capsule):
@@ -315,11 +320,6 @@ struct PlacedShape {
 // sphere or capsule intersects the triangle. Boxes and hulls: measured slower than
 // GJK when their cheap exact cases (a face over a vertex, a vertex over a face) are tried
 // first, since most triangles near a pad are neither.
-// Shapes with a core point or segment and a radius: the closed-form distances below.
-bool isRound(Shape::Type type) {
-  return type == Shape::Type::Sphere || type == Shape::Type::Capsule || type == Shape::Type::Cylinder;
-}
-
 class RoundTriangleDistance {
  public:
   RoundTriangleDistance(const Shape::Impl& si, const Eigen::Isometry3d& X) : si_(si) {

@@ -81,36 +81,39 @@ Friction frictionOf(const planner::HandConfig& cfg) {
   return f;
 }
 
-// The lever of joint j: 1 for prismatic, for revolute the largest distance from the axis to a
+// Each joint's lever: 1 for prismatic, for revolute the largest distance from the axis to a
 // contact on a link it moves (5 cm when none).
-double jointLever(const planner::Hand& hand, std::size_t j, const std::vector<Eigen::Isometry3d>& X,
-                  const Eigen::Isometry3d& X_object_tcp, const io::GraspRecord& grasp) {
+std::vector<double> jointLevers(const planner::Hand& hand, const std::vector<Eigen::Isometry3d>& X,
+                                const io::GraspRecord& grasp) {
   const auto& joints = hand.joints();
-  const planner::HandJoint& jt = joints[j];
-  if (jt.type == planner::HandJoint::Type::Prismatic) return 1.0;
-  const Eigen::Isometry3d X_object_joint = X_object_tcp * X[static_cast<std::size_t>(jt.parent_link)] * jt.X_parent_joint;
-  const Eigen::Vector3d o = X_object_joint.translation();
-  const Eigen::Vector3d axis = (X_object_joint.linear() * jt.axis).normalized();
-  double lever = 0.0;
-  for (const planner::GraspContact& c : grasp.contacts) {
-    int l = hand.linkIndex(c.link);
-    bool below = false;
-    while (l > 0 && !below) {
-      const int pj = hand.links()[static_cast<std::size_t>(l)].parent_joint;
-      below = pj == static_cast<int>(j);
-      l = joints[static_cast<std::size_t>(pj)].parent_link;
+  std::vector<double> levers(joints.size(), 1.0);
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    const planner::HandJoint& jt = joints[j];
+    if (jt.type == planner::HandJoint::Type::Prismatic) continue;
+    const Eigen::Isometry3d X_object_joint = grasp.X_object_tcp * X[static_cast<std::size_t>(jt.parent_link)] * jt.X_parent_joint;
+    const Eigen::Vector3d o = X_object_joint.translation();
+    const Eigen::Vector3d axis = (X_object_joint.linear() * jt.axis).normalized();
+    double lever = 0.0;
+    for (const planner::GraspContact& c : grasp.contacts) {
+      int l = hand.linkIndex(c.link);
+      bool below = false;
+      while (l > 0 && !below) {
+        const int pj = hand.links()[static_cast<std::size_t>(l)].parent_joint;
+        below = pj == static_cast<int>(j);
+        l = joints[static_cast<std::size_t>(pj)].parent_link;
+      }
+      if (!below) continue;
+      const Eigen::Vector3d r = c.point - o;
+      lever = std::max(lever, (r - r.dot(axis) * axis).norm());
     }
-    if (!below) continue;
-    const Eigen::Vector3d r = c.point - o;
-    lever = std::max(lever, (r - r.dot(axis) * axis).norm());
+    levers[j] = lever > 0 ? lever : 0.05;
   }
-  return lever > 0 ? lever : 0.05;
+  return levers;
 }
 
 // The generalized force of an actuated joint's motor: grip_force times, over the joint and its
 // mimics, |multiplier| x lever, so each driven finger presses about grip_force.
-double motorForce(const planner::Hand& hand, int actuated, const std::vector<Eigen::Isometry3d>& X,
-                  const Eigen::Isometry3d& X_object_tcp, const io::GraspRecord& grasp, double grip_force) {
+double motorForce(const planner::Hand& hand, int actuated, const std::vector<double>& levers, double grip_force) {
   const auto& joints = hand.joints();
   const int a = hand.actuated()[static_cast<std::size_t>(actuated)].joint;
   double total = 0.0;
@@ -122,7 +125,7 @@ double motorForce(const planner::Hand& hand, int actuated, const std::vector<Eig
       cur = joints[static_cast<std::size_t>(cur)].mimic_of;
     }
     if (cur != a) continue;
-    total += std::abs(mult) * jointLever(hand, j, X, X_object_tcp, grasp);
+    total += std::abs(mult) * levers[j];
   }
   return grip_force * std::max(total, 1e-9);
 }
@@ -219,6 +222,7 @@ std::string mjcfModel(const planner::Hand& hand, const geometry::TriangleMesh& m
   }
   const Eigen::VectorXd values = hand.jointValues(q);
   const std::vector<Eigen::Isometry3d> X_tcp_link = hand.linkPosesFromJoints(values);
+  const std::vector<double> levers = jointLevers(hand, X_tcp_link, grasp);
   const auto& links = hand.links();
   const auto& joints = hand.joints();
   const std::string hand_geom = " contype=\"1\" conaffinity=\"2\" condim=\"" + std::to_string(fr.condim) +
@@ -298,7 +302,7 @@ std::string mjcfModel(const planner::Hand& hand, const geometry::TriangleMesh& m
         // Damping grip_force x lever^2 / closing_speed: pressed with grip_force, the joint's
         // fingertip moves at most closing_speed (the motor's force is shared by the joint and
         // its mimics, whose damping adds up the same way).
-        const double lever = jointLever(hand, j, X_tcp_link, grasp.X_object_tcp, grasp);
+        const double lever = levers[j];
         world << " damping=\"" << num(grip_force * lever * lever / o.closing_speed) << "\" armature=\"0.001\"/>\n";
         if (jt.mimic_of >= 0)
           equality << "    <joint joint1=\"j_" << jt.name << "\" joint2=\"j_" << joints[static_cast<std::size_t>(jt.mimic_of)].name
@@ -314,7 +318,7 @@ std::string mjcfModel(const planner::Hand& hand, const geometry::TriangleMesh& m
   world << "    </body>\n";
   for (int i = 0; i < hand.dof(); ++i) {
     const planner::ActuatedJoint& a = hand.actuated()[static_cast<std::size_t>(i)];
-    const double F = motorForce(hand, i, X_tcp_link, grasp.X_object_tcp, grasp, grip_force);
+    const double F = motorForce(hand, i, levers, grip_force);
     actuators << "    <motor name=\"m_" << a.name << "\" joint=\"j_" << a.name << "\" ctrllimited=\"true\" ctrlrange=\""
               << num(-F) << " " << num(F) << "\"/>\n";
   }
