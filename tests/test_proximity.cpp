@@ -557,6 +557,144 @@ TEST(Proximity, DistanceLowerBoundClosedForm) {
   EXPECT_EQ(cube.distanceLowerBound(pad, at({0.5 + 0.0004 + 0.006, 0.1, 0.2})), 0.0);
 }
 
+// The segment-triangle distance behind capsules and spheres, case by case on a unit square
+// (z = 0) with a degenerate triangle of three collinear points beside it and one of a repeated
+// point: endpoints above a face, a segment in the plane, crossing, over the shared diagonal,
+// tilted, near the degenerate triangles. distanceLowerBound (segment-mesh distance on the tree)
+// and distance (the closed form per triangle, separately written) both give the closed form.
+TEST(Proximity, CapsuleDistanceCaseByCase) {
+  g::TriangleMesh mesh;
+  mesh.vertices.resize(3, 8);
+  mesh.vertices << 0, 1, 1, 0, 2, 3, 4, 5,  //
+      0, 0, 1, 1, 0, 0, 0, 5,               //
+      0, 0, 0, 0, 0, 0, 0, 0;
+  mesh.triangles.resize(3, 4);
+  mesh.triangles << 0, 0, 4, 7,  //
+      1, 2, 5, 7,                //
+      2, 3, 6, 7;
+  const g::ObjectProximity object(mesh);
+  const double r = 0.05;
+  auto capsuleAlong = [](const Eigen::Vector3d& p0, const Eigen::Vector3d& p1) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = 0.5 * (p0 + p1);
+    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p1 - p0).toRotationMatrix();
+    return X;
+  };
+  struct Case {
+    const char* what;
+    Eigen::Vector3d p0, p1;
+    double distance;  // of the segment
+  };
+  const std::vector<Case> cases{
+      {"parallel above a face, both ends over it", {0.2, 0.5, 0.3}, {0.8, 0.5, 0.3}, 0.3},
+      {"over the shared diagonal", {0.1, 0.1, 0.4}, {0.9, 0.9, 0.4}, 0.4},
+      {"in the plane, beside an edge", {1.5, 0.5, 0}, {1.5, 0.8, 0}, 0.5},
+      {"tilted, one end over the face", {0.5, 0.5, 0.2}, {1.5, 0.5, 0.6}, 0.2},
+      {"tilted, the other end over the face", {1.5, 0.5, 0.6}, {0.5, 0.5, 0.2}, 0.2},
+      {"crossing the face", {0.5, 0.4, -0.5}, {0.5, 0.4, 0.5}, 0.0},
+      {"across an edge, below its level", {0.5, -1, -0.3}, {0.5, 2, -0.3}, 0.3},
+      {"above the collinear triangle", {3, 1, 0.5}, {3, 1, 1.5}, std::hypot(1.0, 0.5)},
+      {"past a corner, in the plane", {1.3, 1.4, 0}, {1.3, 1.4 + 1e-9, 0}, 0.5},
+      {"over the repeated point", {5, 5, 0.7}, {5.5, 5, 1.2}, 0.7},
+  };
+  for (const Case& c : cases) {
+    const double len = (c.p1 - c.p0).norm();
+    const g::Shape capsule = g::Shape::capsule(r, len);
+    const Eigen::Isometry3d X = capsuleAlong(c.p0, c.p1);
+    const double expected = c.distance - r;
+    bool exact = false;
+    const double bound = object.distanceLowerBound(capsule, X, std::numeric_limits<double>::infinity(), &exact);
+    if (expected > 0) {
+      EXPECT_NEAR(bound, expected, 1e-12) << c.what;
+      EXPECT_TRUE(exact) << c.what;
+      const g::DistanceResult d = object.distance(capsule, X);
+      EXPECT_NEAR(d.distance, expected, 1e-12) << c.what;
+      EXPECT_NEAR((d.p_object_on_object - d.p_object_on_shape).norm(), expected, 1e-12) << c.what;
+    } else {
+      EXPECT_EQ(bound, 0.0) << c.what;
+      EXPECT_TRUE(object.collides(capsule, X)) << c.what;
+    }
+  }
+  // Spheres: the zero-length segment.
+  EXPECT_NEAR(object.distanceLowerBound(g::Shape::sphere(r), at({0.3, 0.6, 0.25})), 0.25 - r, 1e-12);
+  EXPECT_NEAR(object.distanceLowerBound(g::Shape::sphere(r), at({3.5, -0.2, 0})), 0.2 - r, 1e-12);
+  EXPECT_NEAR(object.distanceLowerBound(g::Shape::sphere(r), at({5, 5.3, 0.4})), 0.5 - r, 1e-12);
+}
+
+// Segment-triangle distance written plainly for the test: the distance from a point to the
+// triangle (its plane inside, else the nearest edge) is convex along the segment; a golden-section
+// search finds its minimum.
+double bruteSegmentTriangle(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& a,
+                            const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  auto pointSegment = [](const Eigen::Vector3d& p, const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
+    const double l2 = (v - u).squaredNorm();
+    const double t = l2 > 0 ? std::clamp((p - u).dot(v - u) / l2, 0.0, 1.0) : 0.0;
+    return (u + t * (v - u) - p).norm();
+  };
+  auto pointTriangle = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    double best = std::min({pointSegment(p, a, b), pointSegment(p, b, c), pointSegment(p, c, a)});
+    if (n.norm() > 1e-12) {
+      const Eigen::Vector3d u = n.normalized();
+      const Eigen::Vector3d q = p - u.dot(p - a) * u;  // projection
+      const bool in = (b - a).cross(q - a).dot(n) >= 0 && (c - b).cross(q - b).dot(n) >= 0 &&
+                      (a - c).cross(q - c).dot(n) >= 0;
+      if (in) best = std::min(best, std::abs(u.dot(p - a)));
+    }
+    return best;
+  };
+  double lo = 0, hi = 1;
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
+    const double m1 = hi - g * (hi - lo), m2 = lo + g * (hi - lo);
+    if (pointTriangle(p0 + m1 * (p1 - p0)) < pointTriangle(p0 + m2 * (p1 - p0))) hi = m2; else lo = m1;
+  }
+  return std::min({pointTriangle(p0), pointTriangle(p1), pointTriangle(p0 + 0.5 * (lo + hi) * (p1 - p0))});
+}
+
+// Random soups of triangles (slivers and degenerate ones among them) and random segments (long,
+// short, of zero length): the capsule's distance on the tree equals the plain brute force.
+TEST(Proximity, CapsuleDistanceMatchesBruteForce) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto point = [&] { return Eigen::Vector3d(u(rng), u(rng), u(rng)); };
+  const double r = 1e-6;
+  int compared = 0;
+  for (int soup = 0; soup < 20; ++soup) {
+    g::TriangleMesh mesh;
+    const int nt = 40;
+    mesh.vertices.resize(3, 3 * nt);
+    mesh.triangles.resize(3, nt);
+    for (int t = 0; t < nt; ++t) {
+      const Eigen::Vector3d a = point(), e = 0.3 * point(), f = 0.3 * point();
+      mesh.vertices.col(3 * t) = a;
+      mesh.vertices.col(3 * t + 1) = a + e;
+      // Every seventh degenerate (collinear), every fifth a sliver, every third thin.
+      const double w = t % 7 == 0 ? 0.0 : t % 5 == 0 ? 1e-7 : t % 3 == 0 ? 1e-2 : 1.0;
+      mesh.vertices.col(3 * t + 2) = w == 1.0 ? Eigen::Vector3d(a + f) : Eigen::Vector3d(a + 0.5 * e + w * f);
+      mesh.triangles.col(t) = Eigen::Vector3i(3 * t, 3 * t + 1, 3 * t + 2);
+    }
+    const g::ObjectProximity object(mesh);
+    for (int q = 0; q < 30; ++q) {
+      const Eigen::Vector3d p0 = 1.5 * point();
+      const Eigen::Vector3d p1 = q % 10 == 0 ? p0 : Eigen::Vector3d(p0 + (q % 3 == 0 ? 2.0 : 0.2) * point());
+      double brute = std::numeric_limits<double>::infinity();
+      for (int t = 0; t < nt; ++t)
+        brute = std::min(brute, bruteSegmentTriangle(p0, p1, mesh.vertices.col(3 * t), mesh.vertices.col(3 * t + 1),
+                                                     mesh.vertices.col(3 * t + 2)));
+      if (!(brute > 10 * r)) continue;
+      const double len = (p1 - p0).norm();
+      Eigen::Isometry3d X = at(0.5 * (p0 + p1));
+      if (len > 0) X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p1 - p0).toRotationMatrix();
+      const g::Shape shape = len > 0 ? g::Shape::capsule(r, len) : g::Shape::sphere(r);
+      ASSERT_NEAR(object.distanceLowerBound(shape, X) + r, brute, 1e-9) << soup << " " << q;
+      ASSERT_NEAR(object.distance(shape, X).distance + r, brute, 1e-9) << soup << " " << q;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 400);
+}
+
 // The cheap distance bound never exceeds FCL's distance, and equals it for spheres and capsules
 // (the shapes whose enclosing capsule is the shape itself).
 TEST(Proximity, DistanceLowerBound) {

@@ -535,6 +535,26 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
   const PlacedShape placed(si, X);
   const bool round = isRound(si.type);
   const RoundTriangleDistance exact(si, X);
+  if (round) {
+    // The core segment's nearest triangle (segment-mesh distance on the tree) is the shape's
+    // for spheres and capsules, and for a cylinder whose side is nearest there (the capsule that
+    // holds it touches it there): the closed form on that one triangle is the result. Else (a
+    // cylinder's cap or rim nearest) the search below.
+    const Eigen::Vector3d axis = si.half_length * X.linear().col(2);
+    int t = -1;
+    rays.segmentDistance(X.translation() - axis, X.translation() + axis,
+                         std::numeric_limits<double>::infinity(), nullptr, &t);
+    double lower, d;
+    Eigen::Vector3d on_shape, on_triangle;
+    if (t >= 0 && exact(vertex(mesh, t, 0), vertex(mesh, t, 1) - vertex(mesh, t, 0),
+                        vertex(mesh, t, 2) - vertex(mesh, t, 0), lower, d, on_shape, on_triangle)) {
+      result.min_distance = d;
+      result.b1 = t;
+      result.nearest_points[0] = on_triangle;
+      result.nearest_points[1] = on_shape;
+      return result;
+    }
+  }
   fcl::detail::GJKSolver_indep<double> solver;
   solver.gjk_tolerance = fcl::DistanceRequestd().distance_tolerance;
   const double tol = options.distance_tolerance;

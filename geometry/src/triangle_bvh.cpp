@@ -37,8 +37,19 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
   for (std::size_t s = 0; s < order_.size(); ++s) {
     const int t = order_[s];
     const Eigen::Vector3d a = mesh.vertices.col(mesh.triangles(0, t));
-    tris_[s] = Tri{a, mesh.vertices.col(mesh.triangles(1, t)) - a,
-                   mesh.vertices.col(mesh.triangles(2, t)) - a};
+    const Eigen::Vector3d e1 = mesh.vertices.col(mesh.triangles(1, t)) - a;
+    const Eigen::Vector3d e2 = mesh.vertices.col(mesh.triangles(2, t)) - a;
+    const double e11 = e1.squaredNorm(), e12 = e1.dot(e2), e22 = e2.squaredNorm();
+    const double det = e11 * e22 - e12 * e12;
+    // Nearly degenerate (an angle below ~1e-3 rad): segmentTriangle2's barycentric test would
+    // lose its precision; such triangles take the general closest-point routine instead.
+    const bool flat = !(normals_.col(t).squaredNorm() > 0) || !(det > 1e-6 * e11 * e22);
+    tris_[s] = Tri{a, e1, e2, flat ? Eigen::Vector3d::Zero() : Eigen::Vector3d(normals_.col(t)),
+                   e11, e12, e22, flat ? 0.0 : 1.0 / det, Eigen::Vector3d::Zero(), 0.0};
+    Tri& tri = tris_[s];
+    tri.centre = a + (e1 + e2) / 3.0;
+    tri.radius = std::sqrt(std::max({(a - tri.centre).squaredNorm(), (a + e1 - tri.centre).squaredNorm(),
+                                     (a + e2 - tri.centre).squaredNorm()}));
   }
 }
 
@@ -46,7 +57,7 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
 int TriangleBvh::build(int begin, int end, const TriangleMesh& mesh,
                        std::vector<Eigen::Vector3d>& centroids) {
   const int index = static_cast<int>(nodes_.size());
-  nodes_.push_back(Node{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0, 0});
+  nodes_.push_back(Node{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), 0, 0, 0.0});
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo, clo = lo, chi = -lo;
   for (int s = begin; s < end; ++s) {
@@ -62,6 +73,7 @@ int TriangleBvh::build(int begin, int end, const TriangleMesh& mesh,
   }
   nodes_[static_cast<std::size_t>(index)].lo = lo;
   nodes_[static_cast<std::size_t>(index)].hi = hi;
+  nodes_[static_cast<std::size_t>(index)].half_diagonal = 0.5 * (hi - lo).norm();
   if (end - begin <= kLeafSize) {
     nodes_[static_cast<std::size_t>(index)].left_or_start = begin;
     nodes_[static_cast<std::size_t>(index)].count = end - begin;
@@ -189,74 +201,127 @@ double closestOnSegmentTriangle(const Eigen::Vector3d& p0, const Eigen::Vector3d
   return best;
 }
 
-// Closest points of segments p1-q1 and p2-q2 (Ericson 5.1.9): p1 + s (q1 - p1) and
-// p2 + t (q2 - p2), s and t in [0, 1]; returns the squared distance.
-double closestOnSegments(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
-                         const Eigen::Vector3d& p2, const Eigen::Vector3d& q2, double& s, double& t) {
-  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+namespace {
+// Parameters s, t in [0, 1] of the closest points p1 + s d1 and p2 + t d2 of two segments
+// (Ericson, Real-Time Collision Detection, 5.1.9), from a = d1.d1, e = d2.d2, b = d1.d2,
+// c = d1.r, f = d2.r with r = p1 - p2.
+void closestParameters(double a, double b, double c, double e, double f, double& s, double& t) {
   s = 0;
   t = 0;
   constexpr double kEps = 1e-300;
-  if (a <= kEps && e <= kEps) return r.squaredNorm();
+  if (a <= kEps && e <= kEps) return;
   if (a <= kEps) {
     t = std::clamp(f / e, 0.0, 1.0);
+  } else if (e <= kEps) {
+    s = std::clamp(-c / a, 0.0, 1.0);
   } else {
-    const double c = d1.dot(r);
-    if (e <= kEps) {
+    const double denom = a * e - b * b;
+    s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+    t = (b * s + f) / e;
+    if (t < 0) {
+      t = 0;
       s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0) {
-        t = 0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1) {
-        t = 1;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
+    } else if (t > 1) {
+      t = 1;
+      s = std::clamp((b - c) / a, 0.0, 1.0);
     }
   }
-  return (p1 + s * d1 - (p2 + t * d2)).squaredNorm();
+}
+}  // namespace
+
+double closestOnSegments(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+                         const Eigen::Vector3d& p2, const Eigen::Vector3d& q2, double& s, double& t) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  closestParameters(d1.squaredNorm(), d1.dot(d2), d1.dot(r), d2.squaredNorm(), d2.dot(r), s, t);
+  return (r + s * d1 - t * d2).squaredNorm();
 }
 
+// Closest points of the segment and the triangle: where the segment crosses the triangle, 0;
+// else either an endpoint above the triangle's inside (its distance to the plane) or a point of
+// one of the triangle's edges (a segment-segment distance, Ericson 5.1.9, here with the edge
+// data precomputed and the distance only). The plane distance of the nearer endpoint bounds all
+// of them from below when the segment stays on one side: past bound2 nothing else is computed.
+double TriangleBvh::segmentTriangle2(const Eigen::Vector3d& p0, const Eigen::Vector3d& d,
+                                     double dd, const Tri& tri, double bound2, double& s_out) {
+  if (tri.inv_det == 0.0) {  // (nearly) degenerate
+    Eigen::Vector3d on_segment, on_triangle;
+    double s;
+    const double d2 = closestOnSegmentTriangle(p0, p0 + d, tri.v0, tri.e1, tri.e2, s, on_segment, on_triangle);
+    if (d2 < bound2) s_out = s;
+    return d2;
+  }
+  const Eigen::Vector3d w0 = p0 - tri.v0;
+  const double a0 = tri.n.dot(w0), a1 = a0 + tri.n.dot(d);
+  auto inside = [&](const Eigen::Vector3d& w) {  // w's projection in the closed triangle
+    const double we1 = w.dot(tri.e1), we2 = w.dot(tri.e2);
+    const double u = (tri.e22 * we1 - tri.e12 * we2) * tri.inv_det;
+    const double v = (tri.e11 * we2 - tri.e12 * we1) * tri.inv_det;
+    return u >= 0.0 && v >= 0.0 && u + v <= 1.0;
+  };
+  if (a0 * a1 > 0.0) {
+    const double m = std::min(std::abs(a0), std::abs(a1));
+    if (m * m >= bound2) return m * m;
+  } else if (a0 != a1) {
+    const double t = a0 / (a0 - a1);
+    if (inside(w0 + t * d)) {
+      s_out = t;
+      return 0.0;
+    }
+  }
+  double best = bound2;
+  if (a0 * a0 < best && inside(w0)) best = a0 * a0, s_out = 0.0;
+  if (a1 * a1 < best && inside(w0 + d)) best = a1 * a1, s_out = 1.0;
+  // Edges q + t e, t in [0, 1]: (v0, e1), (v0, e2), (v0 + e1, e2 - e1).
+  auto edge = [&](const Eigen::Vector3d& r, const Eigen::Vector3d& e, double ee) {  // r = p0 - q
+    double s, t;
+    closestParameters(dd, d.dot(e), d.dot(r), ee, e.dot(r), s, t);
+    const double d2 = (r + s * d - t * e).squaredNorm();
+    if (d2 < best) best = d2, s_out = s;
+  };
+  edge(w0, tri.e1, tri.e11);
+  edge(w0, tri.e2, tri.e22);
+  const Eigen::Vector3d e3 = tri.e2 - tri.e1;
+  edge(w0 - tri.e1, e3, tri.e11 + tri.e22 - 2.0 * tri.e12);
+  return best;
+}
 
 double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                    double cap, double* s_nearest) const {
+                                    double cap, double* s_nearest, int* triangle) const {
   const Eigen::Vector3d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
   const Eigen::Vector3d d = p1 - p0;
   const double dd = d.squaredNorm();
-  auto distanceTo = [&](const Eigen::Vector3d& c) {  // from c to the segment
-    const double u = dd > 0 ? std::clamp((c - p0).dot(d) / dd, 0.0, 1.0) : 0.0;
-    return (p0 + u * d - c).norm();
+  const double inv_dd = dd > 0 ? 1.0 / dd : 0.0;
+  auto distance2To = [&](const Eigen::Vector3d& c) {  // squared, from c to the segment
+    const double u = std::clamp((c - p0).dot(d) * inv_dd, 0.0, 1.0);
+    return (p0 + u * d - c).squaredNorm();
   };
   double best2 = cap * cap;
+  double best = cap;  // sqrt(best2)
+  const double inf = std::numeric_limits<double>::infinity();
   nearestFirst(
       best2, 0.0,
       [&](const Node& n) {
-        // The larger of two lower bounds: the distance between the node's box and the
-        // segment's box, and the segment's distance to the box centre minus its half diagonal
-        // (tighter for a long diagonal segment, whose box is large).
+        // Two lower bounds, squared and without a square root: the node is pruned when the
+        // segment's distance to the box centre less the box's half diagonal reaches the best
+        // (tighter for a long diagonal segment, whose box is large); otherwise the distance
+        // between the node's box and the segment's box orders the search.
         const double boxes = (n.lo - hi).cwiseMax(lo - n.hi).cwiseMax(0.0).squaredNorm();
-        const double gap = distanceTo(0.5 * (n.lo + n.hi)) - 0.5 * (n.hi - n.lo).norm();
-        return gap > 0 ? std::max(boxes, gap * gap) : boxes;
+        const double reach = n.half_diagonal + best;
+        return distance2To(0.5 * (n.lo + n.hi)) >= reach * reach ? inf : boxes;
       },
       [&](int s) {
         const Tri& tri = tris_[static_cast<std::size_t>(s)];
         // Cheap rejection first: the segment's distance to the triangle's centroid minus the
-        // triangle's radius about it bounds the distance from below.
-        const Eigen::Vector3d c = tri.v0 + (tri.e1 + tri.e2) * (1.0 / 3.0);
-        const double r2 = std::max({(tri.v0 - c).squaredNorm(), (tri.v0 + tri.e1 - c).squaredNorm(),
-                                    (tri.v0 + tri.e2 - c).squaredNorm()});
-        const double gap = distanceTo(c) - std::sqrt(r2);
-        if (gap > 0 && gap * gap >= best2) return;
-        double s_at;
-        Eigen::Vector3d on_segment, on_triangle;
-        const double d2 = closestOnSegmentTriangle(p0, p1, tri.v0, tri.e1, tri.e2, s_at, on_segment, on_triangle);
+        // triangle's radius about it bounds the distance from below (squared: no square root).
+        const double reach = tri.radius + best;
+        if (distance2To(tri.centre) >= reach * reach) return;
+        double s_at = 0.0;
+        const double d2 = segmentTriangle2(p0, d, dd, tri, best2, s_at);
         if (d2 < best2) {
           best2 = d2;
+          best = std::sqrt(d2);
           if (s_nearest) *s_nearest = s_at;
+          if (triangle) *triangle = order_[static_cast<std::size_t>(s)];
         }
       });
   return std::sqrt(best2);

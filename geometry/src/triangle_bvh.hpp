@@ -40,11 +40,11 @@ class TriangleBvh {
                                                    Leaf&& leaf) const;
 
   /// Distance from the segment p0-p1 to the nearest triangle (0 when one intersects it), or
-  /// `cap` when every triangle is at least that far (the search prunes beyond it). `s`, when
-  /// given and the result is below cap, gets the segment parameter of the nearest point
-  /// (p0 + s (p1 - p0), s in [0, 1]).
+  /// `cap` when every triangle is at least that far (the search prunes beyond it). When the
+  /// result is below cap, `s` (if given) gets the segment parameter of the nearest point
+  /// (p0 + s (p1 - p0), s in [0, 1]) and `triangle` (if given) the nearest triangle's index.
   double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double cap,
-                         double* s = nullptr) const;
+                         double* s = nullptr, int* triangle = nullptr) const;
 
   /// Calls visit(triangle) for every triangle within `radius` of point p, in no order.
   template <class Visit>
@@ -91,10 +91,21 @@ class TriangleBvh {
     Eigen::Vector3d lo, hi;
     int left_or_start;  ///< inner: index of the right child (left is this + 1); leaf: start
     int count;          ///< 0 for inner nodes, else triangles in the leaf
+    double half_diagonal;  ///< |hi - lo| / 2
   };
   struct Tri {
     Eigen::Vector3d v0, e1, e2;
+    Eigen::Vector3d n;           ///< unit normal (zero for a nearly degenerate triangle)
+    double e11, e12, e22;        ///< e1.e1, e1.e2, e2.e2
+    double inv_det;              ///< 1 / (e11 e22 - e12^2); 0 for a nearly degenerate triangle
+    Eigen::Vector3d centre;      ///< centroid
+    double radius;               ///< largest vertex distance from the centroid
   };
+  /// Squared distance from the segment p0 + s d, s in [0, 1] (dd = d.d), to the triangle:
+  /// exact when below bound2, else some value >= bound2; s gets the nearest segment parameter
+  /// when the result is below bound2.
+  static double segmentTriangle2(const Eigen::Vector3d& p0, const Eigen::Vector3d& d, double dd,
+                                 const Tri& tri, double bound2, double& s);
 
   int build(int begin, int end, const TriangleMesh& mesh, std::vector<Eigen::Vector3d>& centroids);
   /// Depth-first search, nearer child first, of the nodes whose lower bound does not exceed
