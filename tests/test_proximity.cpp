@@ -653,7 +653,8 @@ double bruteSegmentTriangle(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1
 }
 
 // Random soups of triangles (slivers and degenerate ones among them) and random segments (long,
-// short, of zero length): the capsule's distance on the tree equals the plain brute force.
+// short, of zero length): the capsule's distance on the tree equals the plain brute force, with
+// or without a hint.
 TEST(Proximity, CapsuleDistanceMatchesBruteForce) {
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -675,6 +676,7 @@ TEST(Proximity, CapsuleDistanceMatchesBruteForce) {
       mesh.triangles.col(t) = Eigen::Vector3i(3 * t, 3 * t + 1, 3 * t + 2);
     }
     const g::ObjectProximity object(mesh);
+    int hint = -1;
     for (int q = 0; q < 30; ++q) {
       const Eigen::Vector3d p0 = 1.5 * point();
       const Eigen::Vector3d p1 = q % 10 == 0 ? p0 : Eigen::Vector3d(p0 + (q % 3 == 0 ? 2.0 : 0.2) * point());
@@ -687,7 +689,12 @@ TEST(Proximity, CapsuleDistanceMatchesBruteForce) {
       Eigen::Isometry3d X = at(0.5 * (p0 + p1));
       if (len > 0) X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p1 - p0).toRotationMatrix();
       const g::Shape shape = len > 0 ? g::Shape::capsule(r, len) : g::Shape::sphere(r);
-      ASSERT_NEAR(object.distanceLowerBound(shape, X) + r, brute, 1e-9) << soup << " " << q;
+      const double bound = object.distanceLowerBound(shape, X);
+      ASSERT_NEAR(bound + r, brute, 1e-9) << soup << " " << q;
+      // A hint (the previous query's nearest triangle; out of range: ignored) changes nothing.
+      int stale = q % 4 == 0 ? 1000000 : hint;
+      ASSERT_EQ(object.distanceLowerBound(shape, X, std::numeric_limits<double>::infinity(), nullptr, &hint), bound);
+      ASSERT_EQ(object.distanceLowerBound(shape, X, std::numeric_limits<double>::infinity(), nullptr, &stale), bound);
       ASSERT_NEAR(object.distance(shape, X).distance + r, brute, 1e-9) << soup << " " << q;
       ++compared;
     }

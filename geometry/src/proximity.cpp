@@ -643,7 +643,7 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
 
 double ObjectProximity::distanceLowerBound(const Shape& shape,
                                           const Eigen::Isometry3d& X_object_shape,
-                                          double cap, bool* exact) const {
+                                          double cap, bool* exact, int* hint) const {
   if (exact) *exact = false;
   const Shape::Impl& si = shape.impl();
   Eigen::Vector3d centre = Eigen::Vector3d::Zero(), axis = Eigen::Vector3d::Zero();  // shape frame
@@ -671,7 +671,7 @@ double ObjectProximity::distanceLowerBound(const Shape& shape,
   }
   const Eigen::Vector3d c = X_object_shape * centre, a = X_object_shape.linear() * axis;
   double s = 0;
-  const double d = impl_->rays.segmentDistance(c - a, c + a, cap + radius, &s);
+  const double d = impl_->rays.segmentDistance(c - a, c + a, cap + radius, &s, nullptr, hint);
   const double capsule = std::max(0.0, d - radius);
   // The capsule is the shape (RoundTriangleDistance: the same closed form as distance()), or
   // holds a cylinder that it touches along the side nearest an inner point of the axis.
@@ -751,9 +751,10 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
   // A grazing motion that has not come within the tolerance after 200 steps stops where it is.
   Eigen::Isometry3d X = X_object_shape;
   double s = 0.0;
+  int hint = -1;
   for (int it = 0;; ++it) {
     X.translation() = X_object_shape.translation() + s * u;
-    const double bound = distanceLowerBound(shape, X);
+    const double bound = distanceLowerBound(shape, X, std::numeric_limits<double>::infinity(), nullptr, &hint);
     if (bound > kExactDistanceBelow && it < 200) {
       s += bound - 0.5 * kSweepTolerance;
       if (s > max_distance) return std::nullopt;

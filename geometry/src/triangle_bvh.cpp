@@ -286,7 +286,7 @@ double TriangleBvh::segmentTriangle2(const Eigen::Vector3d& p0, const Eigen::Vec
 }
 
 double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                    double cap, double* s_nearest, int* triangle) const {
+                                    double cap, double* s_nearest, int* triangle, int* hint) const {
   const Eigen::Vector3d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
   const Eigen::Vector3d d = p1 - p0;
   const double dd = d.squaredNorm();
@@ -298,6 +298,18 @@ double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vect
   double best2 = cap * cap;
   double best = cap;  // sqrt(best2)
   const double inf = std::numeric_limits<double>::infinity();
+  auto test = [&](int s) {
+    double s_at = 0.0;
+    const double d2 = segmentTriangle2(p0, d, dd, tris_[static_cast<std::size_t>(s)], best2, s_at);
+    if (d2 < best2) {
+      best2 = d2;
+      best = std::sqrt(d2);
+      if (s_nearest) *s_nearest = s_at;
+      if (triangle) *triangle = order_[static_cast<std::size_t>(s)];
+      if (hint) *hint = s;
+    }
+  };
+  if (hint && *hint >= 0 && *hint < static_cast<int>(tris_.size())) test(*hint);
   nearestFirst(
       best2, 0.0,
       [&](const Node& n) {
@@ -315,14 +327,7 @@ double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vect
         // triangle's radius about it bounds the distance from below (squared: no square root).
         const double reach = tri.radius + best;
         if (distance2To(tri.centre) >= reach * reach) return;
-        double s_at = 0.0;
-        const double d2 = segmentTriangle2(p0, d, dd, tri, best2, s_at);
-        if (d2 < best2) {
-          best2 = d2;
-          best = std::sqrt(d2);
-          if (s_nearest) *s_nearest = s_at;
-          if (triangle) *triangle = order_[static_cast<std::size_t>(s)];
-        }
+        test(s);
       });
   return std::sqrt(best2);
 }

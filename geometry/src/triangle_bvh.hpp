@@ -43,8 +43,11 @@ class TriangleBvh {
   /// `cap` when every triangle is at least that far (the search prunes beyond it). When the
   /// result is below cap, `s` (if given) gets the segment parameter of the nearest point
   /// (p0 + s (p1 - p0), s in [0, 1]) and `triangle` (if given) the nearest triangle's index.
+  /// `hint`, when given: in, a triangle measured before the search (an opaque value from an
+  /// earlier call, -1 for none): a near one (the nearest of the same shape a moment ago) lets
+  /// it prune from the start; out, the nearest triangle's, unchanged when none is below cap.
   double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double cap,
-                         double* s = nullptr, int* triangle = nullptr) const;
+                         double* s = nullptr, int* triangle = nullptr, int* hint = nullptr) const;
 
   /// Calls visit(triangle) for every triangle within `radius` of point p, in no order.
   template <class Visit>

@@ -431,12 +431,15 @@ double GraspEvaluator::linkDistance(int link, const std::vector<Eigen::Isometry3
 // exact distance takes over, so the stop test (<= stop_distance) is on the true distance. Where
 // the bound is the distance (spheres, capsules, a cylinder's side) it is that already.
 double GraspEvaluator::linkDistanceBound(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
-                                         const Eigen::Isometry3d& X_object_tcp) const {
+                                         const Eigen::Isometry3d& X_object_tcp, std::vector<int>& hints) const {
   double bound = std::numeric_limits<double>::infinity();
   bool exact = false;  // the least bound is its shape's distance (then the link's too)
-  for (const LinkShape& s : shapesOf(link)) {
+  const std::vector<LinkShape>& shapes = shapesOf(link);
+  hints.resize(shapes.size(), -1);
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    const LinkShape& s = shapes[k];
     bool e;
-    const double b = object_.distanceLowerBound(s.shape, X_object_tcp * X_tcp_link[link] * s.X_link_shape, bound, &e);
+    const double b = object_.distanceLowerBound(s.shape, X_object_tcp * X_tcp_link[link] * s.X_link_shape, bound, &e, &hints[k]);
     if (b < bound) bound = b, exact = e;
   }
   if (exact || bound > geometry::kExactDistanceBelow) return bound;
@@ -578,6 +581,7 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
     double t = 0.0, t_safe = 0.0;
     const double inf = std::numeric_limits<double>::infinity();
     std::vector<double> link_d(m.links.size(), inf), d_at(m.links.size(), inf), t_at(m.links.size(), -1.0);
+    std::vector<std::vector<int>> hints(m.links.size());  // per link and shape: the last nearest triangle
     for (int it = 0; it < options_.max_closing_steps; ++it) {
       setT(t);
       bool posed = false;
@@ -587,7 +591,7 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
         const double lb = t_at[i] < 0 ? -inf : d_at[i] - m.link_speed[i] * (t - t_at[i]);
         if (lb < std::max(0.5 * d_at[i], options_.stop_distance)) {
           if (!posed) X = hand_.linkPosesFromJoints(v), posed = true;
-          d_at[i] = linkDistanceBound(m.links[i], X, X_object_tcp);
+          d_at[i] = linkDistanceBound(m.links[i], X, X_object_tcp, hints[i]);
           t_at[i] = t;
           link_d[i] = d_at[i];
         } else {

@@ -166,9 +166,12 @@ class ObjectProximity {
   /// only mean "at least cap" (the search prunes there). `exact`, when given, is set true when
   /// the result is distance() itself, > 0 and below cap: for spheres and capsules, and for a
   /// cylinder whose axis is nearest the surface at an inner point (its side is nearest).
+  /// `hint`, when given, carries the capsule's nearest triangle from one call to the next
+  /// (start with -1; an opaque value): a query of the same shape moved a little then prunes
+  /// from the start. The distance does not depend on it.
   double distanceLowerBound(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
                             double cap = std::numeric_limits<double>::infinity(),
-                            bool* exact = nullptr) const;
+                            bool* exact = nullptr, int* hint = nullptr) const;
 
   /// Collision with contacts and the largest penetration depth (max_contacts caps the work and
   /// the number of contact triangles the depth is taken over).

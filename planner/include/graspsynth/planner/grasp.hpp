@@ -271,8 +271,9 @@ class GraspEvaluator {
   double linkDistance(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
                       const Eigen::Isometry3d& X_object_tcp,
                       geometry::DistanceResult* nearest, int* shape) const;
+  /// `hints`: one per shape of the link, carried between calls (distanceLowerBound's hint).
   double linkDistanceBound(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
-                           const Eigen::Isometry3d& X_object_tcp) const;
+                           const Eigen::Isometry3d& X_object_tcp, std::vector<int>& hints) const;
   bool planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_link,
                      const Eigen::Isometry3d& X_object_tcp) const;
   /// The shapes this evaluator closes and checks for link l (options.exact_shapes).
