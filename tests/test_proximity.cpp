@@ -716,6 +716,7 @@ TEST(Proximity, DistanceLowerBound) {
   std::normal_distribution<double> n(0.0, 1.0);
   int compared = 0;
   std::map<int, int> exact_count;  // by shape type
+  std::vector<int> hints(shapes.size(), -1);
   for (int i = 0; i < 600; ++i) {
     const g::Shape& shape = shapes[static_cast<std::size_t>(i) % shapes.size()];
     Eigen::Isometry3d X = randomRotation(rng);
@@ -723,6 +724,12 @@ TEST(Proximity, DistanceLowerBound) {
     const g::DistanceResult exact = object.distance(shape, X);
     bool is_exact = false;
     const double bound = object.distanceLowerBound(shape, X, std::numeric_limits<double>::infinity(), &is_exact);
+    // Hints carried from the previous pose of the same shape (as closing does): same distances.
+    int& hint = hints[static_cast<std::size_t>(i) % shapes.size()];
+    ASSERT_EQ(object.distanceLowerBound(shape, X, std::numeric_limits<double>::infinity(), nullptr, &hint), bound) << i;
+    const g::DistanceResult hinted = object.distance(shape, X, &hint);
+    ASSERT_EQ(hinted.colliding, exact.colliding) << i;
+    ASSERT_NEAR(hinted.distance, exact.distance, 1e-9) << i << " " << shape.typeName();
     ASSERT_GE(bound, 0.0);
     ASSERT_LE(bound, std::max(0.0, exact.distance) + 1e-7) << i;
     // Exact where it says so: spheres and capsules clear of the mug always, cylinders when

@@ -376,7 +376,8 @@ struct ObjectProximity::Impl {
                                                         std::size_t max_contacts) const;
   // Unsigned distance (FCL's conventions: -1 or 0 when touching within GJK's tolerance, the
   // nearest points then unset), the object triangle, the nearest points as FCL returns them.
-  fcl::DistanceResultd rawDistance(const Shape& shape, const Eigen::Isometry3d& X) const;
+  /// `hint`: as distance()'s (a triangle to measure first; out: the nearest), or nullptr.
+  fcl::DistanceResultd rawDistance(const Shape& shape, const Eigen::Isometry3d& X, int* hint = nullptr) const;
 };
 
 ObjectProximity::ObjectProximity(const TriangleMesh& mesh, const ProximityOptions& options) {
@@ -515,7 +516,7 @@ PenetrationResult ObjectProximity::penetration(const Shape& shape,
 }
 
 fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
-                                                        const Eigen::Isometry3d& X) const {
+                                                        const Eigen::Isometry3d& X, int* hint) const {
   fcl::DistanceResultd result;
   if (useFcl(shape)) {
     const BvType bv = options.distance_bv;
@@ -541,7 +542,7 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
     // holds it touches it there): the closed form on that one triangle is the result. Else (a
     // cylinder's cap or rim nearest) the search below.
     const Eigen::Vector3d axis = si.half_length * X.linear().col(2);
-    int t = -1;
+    int t = hint ? *hint : -1;
     rays.segmentDistance(X.translation() - axis, X.translation() + axis,
                          std::numeric_limits<double>::infinity(), nullptr, &t);
     double lower, d;
@@ -552,6 +553,7 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
       result.b1 = t;
       result.nearest_points[0] = on_triangle;
       result.nearest_points[1] = on_shape;
+      if (hint) *hint = t;
       return result;
     }
   }
@@ -559,36 +561,42 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
   solver.gjk_tolerance = fcl::DistanceRequestd().distance_tolerance;
   const double tol = options.distance_tolerance;
   double best = std::numeric_limits<double>::infinity();
+  auto test = [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
+    if (std::max(0.0, placed.triangleGap(v0, e1, e2)) + tol > best) return;
+    double d = -1, lower = -std::numeric_limits<double>::infinity();
+    Eigen::Vector3d on_shape, on_triangle;
+    if (!round || !exact(v0, e1, e2, lower, d, on_shape, on_triangle)) {
+      if (std::max(0.0, lower) + tol > best) return;
+      withFclShape(si, [&](const auto& fs) {
+        return solver.shapeTriangleDistance(fs, X, vertex(mesh, t, 0), vertex(mesh, t, 1),
+                                            vertex(mesh, t, 2), fcl::Transform3d::Identity(), &d,
+                                            &on_shape, &on_triangle);
+      });
+    }
+    if (d < best) {
+      best = d;
+      result.min_distance = d;
+      result.b1 = t;
+      result.nearest_points[0] = on_triangle;
+      result.nearest_points[1] = on_shape;
+    }
+  };
+  // The hint's triangle first: the search then prunes from its start.
+  if (hint && *hint >= 0 && *hint < rays.triangleCount())
+    test(*hint, vertex(mesh, *hint, 0), vertex(mesh, *hint, 1) - vertex(mesh, *hint, 0),
+         vertex(mesh, *hint, 2) - vertex(mesh, *hint, 0));
   rays.nearest(
       best, 0.0,
       [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
         return std::max(0.0, placed.boxGap(lo, hi)) + tol;
       },
-      [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
-        if (std::max(0.0, placed.triangleGap(v0, e1, e2)) + tol > best) return;
-        double d = -1, lower = -std::numeric_limits<double>::infinity();
-        Eigen::Vector3d on_shape, on_triangle;
-        if (!round || !exact(v0, e1, e2, lower, d, on_shape, on_triangle)) {
-          if (std::max(0.0, lower) + tol > best) return;
-          withFclShape(si, [&](const auto& fs) {
-            return solver.shapeTriangleDistance(fs, X, vertex(mesh, t, 0), vertex(mesh, t, 1),
-                                                vertex(mesh, t, 2), fcl::Transform3d::Identity(), &d,
-                                                &on_shape, &on_triangle);
-          });
-        }
-        if (d < best) {
-          best = d;
-          result.min_distance = d;
-          result.b1 = t;
-          result.nearest_points[0] = on_triangle;
-          result.nearest_points[1] = on_shape;
-        }
-      });
+      test);
+  if (hint && result.b1 >= 0) *hint = static_cast<int>(result.b1);
   return result;
 }
 
 DistanceResult ObjectProximity::distance(const Shape& shape,
-                                         const Eigen::Isometry3d& X_object_shape) const {
+                                         const Eigen::Isometry3d& X_object_shape, int* hint) const {
   DistanceResult out;
   // Round shapes on the own tree: the closed-form distance (a lower bound where GJK takes over)
   // is <= 0 at the first triangle the shape's core comes within its radius of, and stops the
@@ -596,7 +604,7 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
   const Shape::Type type = shape.type();
   std::optional<fcl::DistanceResultd> round;
   if (!impl_->useFcl(shape) && isRound(type)) {
-    round = impl_->rawDistance(shape, X_object_shape);
+    round = impl_->rawDistance(shape, X_object_shape, hint);
     if (!(round->min_distance > 0)) round.reset();
   }
   // Otherwise collision first: the distance traversal is unsigned and slow when the shapes
@@ -610,7 +618,7 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
     out.triangle = pen.triangle;
     return out;
   }
-  const fcl::DistanceResultd result = round ? *round : impl_->rawDistance(shape, X_object_shape);
+  const fcl::DistanceResultd result = round ? *round : impl_->rawDistance(shape, X_object_shape, hint);
   out.distance = std::max(0.0, result.min_distance);
   out.p_object_on_object = result.nearest_points[0];
   if (result.b1 >= 0 && result.b1 < impl_->mesh.triangles.cols()) out.triangle = result.b1;
@@ -671,7 +679,7 @@ double ObjectProximity::distanceLowerBound(const Shape& shape,
   }
   const Eigen::Vector3d c = X_object_shape * centre, a = X_object_shape.linear() * axis;
   double s = 0;
-  const double d = impl_->rays.segmentDistance(c - a, c + a, cap + radius, &s, nullptr, hint);
+  const double d = impl_->rays.segmentDistance(c - a, c + a, cap + radius, &s, hint);
   const double capsule = std::max(0.0, d - radius);
   // The capsule is the shape (RoundTriangleDistance: the same closed form as distance()), or
   // holds a cylinder that it touches along the side nearest an inner point of the axis.

@@ -34,8 +34,10 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
   centroids = {};
   // Triangle records in leaf slot order (filled after the build: one copy, no reordering pass).
   tris_.resize(static_cast<std::size_t>(nt));
+  slot_.resize(static_cast<std::size_t>(nt));
   for (std::size_t s = 0; s < order_.size(); ++s) {
     const int t = order_[s];
+    slot_[static_cast<std::size_t>(t)] = static_cast<int>(s);
     const Eigen::Vector3d a = mesh.vertices.col(mesh.triangles(0, t));
     const Eigen::Vector3d e1 = mesh.vertices.col(mesh.triangles(1, t)) - a;
     const Eigen::Vector3d e2 = mesh.vertices.col(mesh.triangles(2, t)) - a;
@@ -286,7 +288,7 @@ double TriangleBvh::segmentTriangle2(const Eigen::Vector3d& p0, const Eigen::Vec
 }
 
 double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                    double cap, double* s_nearest, int* triangle, int* hint) const {
+                                    double cap, double* s_nearest, int* triangle) const {
   const Eigen::Vector3d lo = p0.cwiseMin(p1), hi = p0.cwiseMax(p1);
   const Eigen::Vector3d d = p1 - p0;
   const double dd = d.squaredNorm();
@@ -306,10 +308,9 @@ double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vect
       best = std::sqrt(d2);
       if (s_nearest) *s_nearest = s_at;
       if (triangle) *triangle = order_[static_cast<std::size_t>(s)];
-      if (hint) *hint = s;
     }
   };
-  if (hint && *hint >= 0 && *hint < static_cast<int>(tris_.size())) test(*hint);
+  if (triangle && *triangle >= 0 && *triangle < triangleCount()) test(slotOf(*triangle));
   nearestFirst(
       best2, 0.0,
       [&](const Node& n) {

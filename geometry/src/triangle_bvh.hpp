@@ -42,12 +42,16 @@ class TriangleBvh {
   /// Distance from the segment p0-p1 to the nearest triangle (0 when one intersects it), or
   /// `cap` when every triangle is at least that far (the search prunes beyond it). When the
   /// result is below cap, `s` (if given) gets the segment parameter of the nearest point
-  /// (p0 + s (p1 - p0), s in [0, 1]) and `triangle` (if given) the nearest triangle's index.
-  /// `hint`, when given: in, a triangle measured before the search (an opaque value from an
-  /// earlier call, -1 for none): a near one (the nearest of the same shape a moment ago) lets
-  /// it prune from the start; out, the nearest triangle's, unchanged when none is below cap.
+  /// (p0 + s (p1 - p0), s in [0, 1]). `triangle`, when given: in, a triangle index measured
+  /// before the search (-1 or out of range: none), where a near one (the nearest of the same
+  /// shape a moment ago) lets the search prune from its start; out, the nearest triangle,
+  /// unchanged when none is below cap.
   double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double cap,
-                         double* s = nullptr, int* triangle = nullptr, int* hint = nullptr) const;
+                         double* s = nullptr, int* triangle = nullptr) const;
+
+  /// The leaf slot of a triangle index (its record in the tree's order).
+  int slotOf(int triangle) const { return slot_[static_cast<std::size_t>(triangle)]; }
+  int triangleCount() const { return static_cast<int>(order_.size()); }
 
   /// Calls visit(triangle) for every triangle within `radius` of point p, in no order.
   template <class Visit>
@@ -78,7 +82,7 @@ class TriangleBvh {
   /// Bytes held by the tree (nodes, triangle records, normals, order).
   std::size_t memoryBytes() const {
     return nodes_.capacity() * sizeof(Node) + tris_.capacity() * sizeof(Tri) +
-           order_.capacity() * sizeof(int) + static_cast<std::size_t>(normals_.size()) * sizeof(double);
+           (order_.capacity() + slot_.capacity()) * sizeof(int) + static_cast<std::size_t>(normals_.size()) * sizeof(double);
   }
 
   const Eigen::Matrix3Xd& faceNormals() const { return normals_; }
@@ -121,6 +125,7 @@ class TriangleBvh {
 
   std::vector<Node> nodes_;
   std::vector<int> order_;  ///< leaf slot -> triangle index
+  std::vector<int> slot_;   ///< triangle index -> leaf slot
   std::vector<Tri> tris_;   ///< in leaf slot order
   Eigen::Matrix3Xd normals_;
 };

@@ -410,12 +410,14 @@ GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity
 
 double GraspEvaluator::linkDistance(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
                                     const Eigen::Isometry3d& X_object_tcp,
-                                    geometry::DistanceResult* nearest, int* shape) const {
+                                    geometry::DistanceResult* nearest, int* shape,
+                                    std::vector<int>* hints) const {
   double best = std::numeric_limits<double>::infinity();
   const auto& shapes = shapesOf(link);
+  if (hints) hints->resize(shapes.size(), -1);
   for (size_t s = 0; s < shapes.size(); ++s) {
     const Eigen::Isometry3d X = X_object_tcp * X_tcp_link[link] * shapes[s].X_link_shape;
-    const geometry::DistanceResult r = object_.distance(shapes[s].shape, X);
+    const geometry::DistanceResult r = object_.distance(shapes[s].shape, X, hints ? &(*hints)[s] : nullptr);
     const double d = r.colliding ? std::min(r.distance, -1e-9) : r.distance;
     if (d < best) {
       best = d;
@@ -443,7 +445,7 @@ double GraspEvaluator::linkDistanceBound(int link, const std::vector<Eigen::Isom
     if (b < bound) bound = b, exact = e;
   }
   if (exact || bound > geometry::kExactDistanceBelow) return bound;
-  return linkDistance(link, X_tcp_link, X_object_tcp, nullptr, nullptr);
+  return linkDistance(link, X_tcp_link, X_object_tcp, nullptr, nullptr, &hints);
 }
 
 bool GraspEvaluator::planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_link,
@@ -543,6 +545,7 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
   std::vector<SweptShape>& swept = closed.swept;
   std::vector<double>& link_gap = closed.link_gap;
   link_gap.assign(hand_.links().size(), -std::numeric_limits<double>::infinity());
+  closed.nearest_triangle.assign(hand_.links().size(), {});
   for (const Mover& m : movers_) {
     auto setT = [&](double t) {
       for (size_t i = 0; i < m.joints.size(); ++i)
@@ -614,6 +617,7 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
       t = std::min(1.0, t + step);
     }
     setT(t);
+    for (size_t i = 0; i < m.links.size(); ++i) closed.nearest_triangle[m.links[i]] = hints[i];
   }
   // Re-centre opposed prismatic pairs: same finger positions, equal joint values (mimic holds).
   for (const Pair& p : pairs_) {
@@ -703,7 +707,9 @@ std::vector<GraspContact> GraspEvaluator::readContacts(const ClosedHand& closed)
         c.gap = it->gap;
         dir = it->u;
       } else {
-        const geometry::DistanceResult r = object_.distance(s.shape, Xs);
+        int hint = -1;  // where closing last found this shape nearest
+        if (l < closed.nearest_triangle.size() && k < closed.nearest_triangle[l].size()) hint = closed.nearest_triangle[l][k];
+        const geometry::DistanceResult r = object_.distance(s.shape, Xs, &hint);
         if (r.colliding || r.distance > options_.contact_tolerance) continue;
         c.point = r.p_object_on_object;
         triangle = r.triangle;

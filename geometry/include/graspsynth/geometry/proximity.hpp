@@ -152,7 +152,12 @@ class ObjectProximity {
   bool collides(const Shape& shape, const Eigen::Isometry3d& X_object_shape) const;
 
   /// Distance between the surface and the shape, with nearest points (object frame).
-  DistanceResult distance(const Shape& shape, const Eigen::Isometry3d& X_object_shape) const;
+  /// `hint`, when given: in, a triangle index measured first (-1: none), such as the nearest
+  /// one of the same shape a moment ago, so that the search prunes from its start; out, the
+  /// result's triangle. The distance does not depend on it (the nearest points may, where
+  /// several triangles are equally near).
+  DistanceResult distance(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
+                          int* hint = nullptr) const;
 
   /// A cheap lower bound of distance(): the distance from the surface to a capsule enclosing
   /// the shape (the shape itself for spheres and capsules; a cylinder's axis with its radius; a
@@ -167,8 +172,9 @@ class ObjectProximity {
   /// the result is distance() itself, > 0 and below cap: for spheres and capsules, and for a
   /// cylinder whose axis is nearest the surface at an inner point (its side is nearest).
   /// `hint`, when given, carries the capsule's nearest triangle from one call to the next
-  /// (start with -1; an opaque value): a query of the same shape moved a little then prunes
-  /// from the start. The distance does not depend on it.
+  /// (in: a triangle index, -1 for none; out: the capsule's nearest, unchanged when none is
+  /// below cap): a query of the same shape moved a little then prunes from the start. The
+  /// distance does not depend on it. The same hint may be passed to distance().
   double distanceLowerBound(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
                             double cap = std::numeric_limits<double>::infinity(),
                             bool* exact = nullptr, int* hint = nullptr) const;

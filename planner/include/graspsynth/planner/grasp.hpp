@@ -178,6 +178,9 @@ struct ClosedHand {
   /// Per link: its distance to the object when closing measured it at the final joint values
   /// (rotating fingers), else -inf (unknown).
   std::vector<double> link_gap;
+  /// Per link and shape: the nearest object triangle closing last measured (empty or -1:
+  /// none), the proximity queries' hint for reading the contacts.
+  std::vector<std::vector<int>> nearest_triangle;
 };
 
 /// Wrench options used for every score: torque about the COM, scaled by 1/max_radius.
@@ -268,10 +271,12 @@ class GraspEvaluator {
   Eigen::Vector3d contactNormal(int triangle, const Eigen::Vector3d& p, const Eigen::Vector3d& dir,
                                 double gap, double edge_tolerance, const geometry::Shape& shape,
                                 const Eigen::Isometry3d& X_object_shape) const;
+  /// `hints`, when given: one per shape of the link, carried between calls (the proximity
+  /// queries' hint: the nearest triangle).
   double linkDistance(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
                       const Eigen::Isometry3d& X_object_tcp,
-                      geometry::DistanceResult* nearest, int* shape) const;
-  /// `hints`: one per shape of the link, carried between calls (distanceLowerBound's hint).
+                      geometry::DistanceResult* nearest, int* shape,
+                      std::vector<int>* hints = nullptr) const;
   double linkDistanceBound(int link, const std::vector<Eigen::Isometry3d>& X_tcp_link,
                            const Eigen::Isometry3d& X_object_tcp, std::vector<int>& hints) const;
   bool planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_link,
