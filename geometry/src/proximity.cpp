@@ -427,6 +427,14 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
     return result.isCollision();
   }
   const Shape::Impl& si = shape.impl();
+  if (isRound(si.type)) {
+    // The core segment (a sphere's point) farther than the radius from every triangle: the
+    // capsule of that radius, which holds the shape, touches nothing (the search prunes at the
+    // radius, so a clear shape costs little). Otherwise the per-triangle test below decides.
+    const Eigen::Vector3d axis = si.half_length * X_object_shape.linear().col(2);
+    const Eigen::Vector3d c = X_object_shape.translation();
+    if (impl_->rays.segmentDistance(c - axis, c + axis, si.radius) >= si.radius) return false;
+  }
   const PlacedShape placed(si, X_object_shape);
   const fcl::detail::GJKSolver_libccd<double> solver;
   bool hit = false;
