@@ -471,9 +471,9 @@ void printSummary() {
   if (!rate_order.empty()) {
     std::printf("Candidates per second (median over reps; search phase, wall; seed %llu; 1 and 2 threads interleaved)\n",
                 static_cast<unsigned long long>(kSeed));
-    std::printf("%-20s %-13s %6s %5s %8s %10s %10s %6s %8s %8s %8s %8s %9s %5s\n", "object (scan)", "hand", "cands",
-                "reps", "setup s", "cand/s 1T", "cand/s 2T", "2T/1T", "wall 1T", "wall 2T", "CPU 1T", "CPU 2T",
-                "CPU/wall2", "same");
+    std::printf("%-20s %-13s %6s %5s %8s %10s %10s %6s %6s %8s %8s %8s %8s %8s %9s %5s\n", "object (scan)", "hand", "cands",
+                "reps", "setup s", "cand/s 1T", "cand/s 2T", "2T/1T", "fc", "fc/s 1T", "fc/s 2T", "wall 1T", "wall 2T",
+                "CPU 1T", "CPU 2T", "CPU/wall2", "same");
     for (const auto& key : rate_order) {
       auto& by_threads = rate_samples[key];
       const auto& s1 = by_threads[1];
@@ -493,10 +493,13 @@ void printSummary() {
                  s.best_score == ref.best_score;
       const double r1 = med(s1, &RateSample::rate), r2 = med(s2, &RateSample::rate);
       const double w2 = med(s2, &RateSample::wall_s), c2 = med(s2, &RateSample::cpu_s);
-      std::printf("%-20s %-13s %6ld %2zu+%-2zu %8.3f %10.0f %10.0f %5.2fx %8.3f %8.3f %8.3f %8.3f %9.2f %5s\n",
+      // Force-closure candidates per second of search: the same count at either thread count.
+      const double fc_share = ref.candidates > 0 ? static_cast<double>(ref.force_closure) / ref.candidates : 0.0;
+      std::printf("%-20s %-13s %6ld %2zu+%-2zu %8.3f %10.0f %10.0f %5.2fx %6ld %8.1f %8.1f %8.3f %8.3f %8.3f %8.3f %9.2f %5s\n",
                   key.first.c_str(), key.second.c_str(), ref.candidates, s1.size(), s2.size(),
-                  med(s1.empty() ? s2 : s1, &RateSample::setup_s), r1, r2, r2 / r1, med(s1, &RateSample::wall_s), w2,
-                  med(s1, &RateSample::cpu_s), c2, c2 / w2, same ? "yes" : "NO");
+                  med(s1.empty() ? s2 : s1, &RateSample::setup_s), r1, r2, r2 / r1, ref.force_closure, r1 * fc_share,
+                  r2 * fc_share, med(s1, &RateSample::wall_s), w2, med(s1, &RateSample::cpu_s), c2, c2 / w2,
+                  same ? "yes" : "NO");
     }
     // Mesh hands against the parallel jaw on the same scans, and their proxies against the meshes.
     auto rate1 = [&](const std::string& object, const std::string& hn) {
