@@ -464,7 +464,7 @@ void printSummary() {
   std::printf("\nbench_planner: %d cores, 1-min load average %.2f at start, %.2f at the end\n",
               static_cast<int>(std::thread::hardware_concurrency()), load_at_start, loadAverage());
   // One process runs every case: its peak is that of the largest (no case precomputes a field;
-  // an object's own tree is ~150 B per triangle).
+  // an object's own tree is ~250 B per triangle).
   rusage usage{};
   if (getrusage(RUSAGE_SELF, &usage) == 0)
     std::printf("Peak RSS of this run (all cases, one process): %.1f MiB\n", usage.ru_maxrss / 1024.0);
