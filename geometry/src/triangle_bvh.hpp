@@ -49,8 +49,6 @@ class TriangleBvh {
   double segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double cap,
                          double* s = nullptr, int* triangle = nullptr) const;
 
-  /// The leaf slot of a triangle index (its record in the tree's order).
-  int slotOf(int triangle) const { return slot_[static_cast<std::size_t>(triangle)]; }
   int triangleCount() const { return static_cast<int>(order_.size()); }
 
   /// Calls visit(triangle) for every triangle within `radius` of point p, in no order.
@@ -79,7 +77,7 @@ class TriangleBvh {
         });
   }
 
-  /// Bytes held by the tree (nodes, triangle records, normals, order).
+  /// Bytes held by the tree (nodes, triangle records, normals, order both ways).
   std::size_t memoryBytes() const {
     return nodes_.capacity() * sizeof(Node) + tris_.capacity() * sizeof(Tri) +
            (order_.capacity() + slot_.capacity()) * sizeof(int) + static_cast<std::size_t>(normals_.size()) * sizeof(double);
@@ -113,6 +111,8 @@ class TriangleBvh {
   /// when the result is below bound2.
   static double segmentTriangle2(const Eigen::Vector3d& p0, const Eigen::Vector3d& d, double dd,
                                  const Tri& tri, double bound2, double& s);
+  /// The leaf slot of a triangle index (its record in tris_).
+  int slotOf(int triangle) const { return slot_[static_cast<std::size_t>(triangle)]; }
 
   int build(int begin, int end, const TriangleMesh& mesh, std::vector<Eigen::Vector3d>& centroids);
   /// Depth-first search, nearer child first, of the nodes whose lower bound does not exceed
