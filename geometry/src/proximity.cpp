@@ -26,6 +26,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -305,6 +306,19 @@ bool isRound(Shape::Type type) {
   return type == Shape::Type::Sphere || type == Shape::Type::Capsule || type == Shape::Type::Cylinder;
 }
 
+// The core segment of a placed round shape (a sphere's: one point twice), object frame.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> coreSegment(const Shape::Impl& si, const Eigen::Isometry3d& X) {
+  const Eigen::Vector3d axis = si.half_length * X.linear().col(2);
+  return {X.translation() - axis, X.translation() + axis};
+}
+
+// The triangle's first vertex and its two edges from it, as the tree's leaves pass them.
+template <class F>
+auto withTriangle(const TriangleMesh& mesh, int t, F&& f) {
+  const Eigen::Vector3d v0 = vertex(mesh, t, 0);
+  return f(v0, Eigen::Vector3d(vertex(mesh, t, 1) - v0), Eigen::Vector3d(vertex(mesh, t, 2) - v0));
+}
+
 // Exact distance from a placed sphere, capsule or cylinder to one triangle, in closed form
 // instead of GJK (which converges slowly on round shapes: up to 5e-5 m long of the distance, and
 // it once missed a 3 um overlap of a capsule):
@@ -323,9 +337,7 @@ bool isRound(Shape::Type type) {
 class RoundTriangleDistance {
  public:
   RoundTriangleDistance(const Shape::Impl& si, const Eigen::Isometry3d& X) : si_(si) {
-    const Eigen::Vector3d axis = si.half_length * X.linear().col(2);
-    seg0_ = X.translation() - axis;
-    seg1_ = X.translation() + axis;
+    std::tie(seg0_, seg1_) = coreSegment(si, X);
   }
 
   bool operator()(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
@@ -431,9 +443,8 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
     // The core segment (a sphere's point) farther than the radius from every triangle: the
     // capsule of that radius, which holds the shape, touches nothing (the search prunes at the
     // radius, so a clear shape costs little). Otherwise the per-triangle test below decides.
-    const Eigen::Vector3d axis = si.half_length * X_object_shape.linear().col(2);
-    const Eigen::Vector3d c = X_object_shape.translation();
-    if (impl_->rays.segmentDistance(c - axis, c + axis, si.radius) >= si.radius) return false;
+    const auto [a, b] = coreSegment(si, X_object_shape);
+    if (impl_->rays.segmentDistance(a, b, si.radius) >= si.radius) return false;
   }
   const PlacedShape placed(si, X_object_shape);
   const fcl::detail::GJKSolver_libccd<double> solver;
@@ -549,14 +560,14 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
     // for spheres and capsules, and for a cylinder whose side is nearest there (the capsule that
     // holds it touches it there): the closed form on that one triangle is the result. Else (a
     // cylinder's cap or rim nearest) the search below.
-    const Eigen::Vector3d axis = si.half_length * X.linear().col(2);
+    const auto [a, b] = coreSegment(si, X);
     int t = hint ? *hint : -1;
-    rays.segmentDistance(X.translation() - axis, X.translation() + axis,
-                         std::numeric_limits<double>::infinity(), nullptr, &t);
+    rays.segmentDistance(a, b, std::numeric_limits<double>::infinity(), nullptr, &t);
     double lower, d;
     Eigen::Vector3d on_shape, on_triangle;
-    if (t >= 0 && exact(vertex(mesh, t, 0), vertex(mesh, t, 1) - vertex(mesh, t, 0),
-                        vertex(mesh, t, 2) - vertex(mesh, t, 0), lower, d, on_shape, on_triangle)) {
+    if (t >= 0 && withTriangle(mesh, t, [&](const auto& v0, const auto& e1, const auto& e2) {
+          return exact(v0, e1, e2, lower, d, on_shape, on_triangle);
+        })) {
       result.min_distance = d;
       result.b1 = t;
       result.nearest_points[0] = on_triangle;
@@ -591,8 +602,7 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
   };
   // The hint's triangle first: the search then prunes from its start.
   if (hint && *hint >= 0 && *hint < rays.triangleCount())
-    test(*hint, vertex(mesh, *hint, 0), vertex(mesh, *hint, 1) - vertex(mesh, *hint, 0),
-         vertex(mesh, *hint, 2) - vertex(mesh, *hint, 0));
+    withTriangle(mesh, *hint, [&](const auto& v0, const auto& e1, const auto& e2) { test(*hint, v0, e1, e2); });
   rays.nearest(
       best, 0.0,
       [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {

@@ -584,7 +584,6 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
     double t = 0.0, t_safe = 0.0;
     const double inf = std::numeric_limits<double>::infinity();
     std::vector<double> link_d(m.links.size(), inf), d_at(m.links.size(), inf), t_at(m.links.size(), -1.0);
-    std::vector<std::vector<int>> hints(m.links.size());  // per link and shape: the last nearest triangle
     for (int it = 0; it < options_.max_closing_steps; ++it) {
       setT(t);
       bool posed = false;
@@ -594,7 +593,7 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
         const double lb = t_at[i] < 0 ? -inf : d_at[i] - m.link_speed[i] * (t - t_at[i]);
         if (lb < std::max(0.5 * d_at[i], options_.stop_distance)) {
           if (!posed) X = hand_.linkPosesFromJoints(v), posed = true;
-          d_at[i] = linkDistanceBound(m.links[i], X, X_object_tcp, hints[i]);
+          d_at[i] = linkDistanceBound(m.links[i], X, X_object_tcp, closed.nearest_triangle[m.links[i]]);
           t_at[i] = t;
           link_d[i] = d_at[i];
         } else {
@@ -617,7 +616,6 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
       t = std::min(1.0, t + step);
     }
     setT(t);
-    for (size_t i = 0; i < m.links.size(); ++i) closed.nearest_triangle[m.links[i]] = hints[i];
   }
   // Re-centre opposed prismatic pairs: same finger positions, equal joint values (mimic holds).
   for (const Pair& p : pairs_) {
