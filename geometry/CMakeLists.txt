@@ -16,6 +16,7 @@ graspsynth_add_library(geometry
     src/primitives.cpp
     src/triangle_bvh.cpp
     src/box_sweep.cpp
+    src/convex_sweep.cpp
     src/proximity.cpp
     src/stable_poses.cpp
   PUBLIC Eigen3::Eigen graspsynth::core

@@ -437,6 +437,34 @@ TEST(Proximity, SweepClosedForm) {
   ASSERT_TRUE(hit);
   EXPECT_EQ(hit->distance, 0.0);
   EXPECT_FALSE(object.sweep(box, at({2, 0, 0}), {0, 0, 0}, 5));
+  // The same box as a convex hull of its corners: exact as well (ray cast), the same contact
+  // patch centre; a tetrahedron whose apex leads touches with the apex.
+  Eigen::Matrix3Xd corners(3, 8);
+  for (int k = 0; k < 8; ++k)
+    corners.col(k) = Eigen::Vector3d(k & 1 ? 0.1 : -0.1, k & 2 ? 0.15 : -0.15, k & 4 ? 0.2 : -0.2);
+  const g::Shape hull = g::Shape::convex(corners);
+  for (const Eigen::Isometry3d& Y : {at({2, 0.1, 0.2}), X}) {
+    const auto exact = object.sweep(box, Y, {-1, 0, 0}, 5);
+    hit = object.sweep(hull, Y, {-1, 0, 0}, 5);
+    ASSERT_TRUE(exact && hit);
+    EXPECT_NEAR(hit->distance, exact->distance, 1e-12);
+    EXPECT_LE(hit->distance, exact->distance);
+    EXPECT_NEAR((hit->p_object_contact - exact->p_object_contact).norm(), 0.0, 1e-7);
+    EXPECT_TRUE(hit->n_object.isApprox(exact->n_object, 1e-12));
+  }
+  EXPECT_FALSE(object.sweep(hull, at({2, 0.1, 0.2}), {-1, 0, 0}, 1.39));
+  EXPECT_FALSE(object.sweep(hull, at({2, 0.66, 0}), {-1, 0, 0}, 5));
+  EXPECT_FALSE(object.sweep(hull, at({2, 0, 0}), {1, 0, 0}, 5));
+  hit = object.sweep(hull, at({0.55, 0, 0}), {0, 1, 0}, 1);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->distance, 0.0);
+  const Eigen::Matrix<double, 3, 4> tetra = (Eigen::Matrix<double, 3, 4>() << -0.3, 0.1, 0.1, 0.1,
+                                             0.02, 0.2, -0.2, 0.0, -0.01, -0.1, -0.1, 0.2).finished();
+  hit = object.sweep(g::Shape::convex(tetra), at({1.5, 0.1, 0.3}), {-1, 0, 0}, 5);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->distance, 1.5 - 0.3 - 0.5, 1e-12);
+  // (the centre of the patch within 1 um of the apex: a fraction of a micrometre from it)
+  EXPECT_NEAR((hit->p_object_contact - Eigen::Vector3d(0.5, 0.12, 0.29)).norm(), 0.0, 1e-6);
   // Other shapes: conservative advancement to within kSweepTolerance.
   for (const g::Shape& shape : {g::Shape::sphere(0.1), g::Shape::capsule(0.1, 0.2),
                                 g::Shape::mesh(g::makeBox({0.2, 0.2, 0.2}))}) {
@@ -448,6 +476,36 @@ TEST(Proximity, SweepClosedForm) {
     EXPECT_TRUE(hit->n_object.isApprox(Eigen::Vector3d(1, 0, 0), 1e-9));
     EXPECT_FALSE(object.sweep(shape, at({2, 0, 0}), {-1, 0, 0}, 1.3));
   }
+}
+
+// A sweep of `shape` from X along the unit d, checked with the collision test: free at 16 points
+// up to the contact (each `before` short of it), in collision `after` past it, free all the way
+// on a miss; the contact point on the triangle hit, whose normal it reports.
+std::optional<g::SweepHit> checkedSweep(const g::ObjectProximity& object, const g::Shape& shape,
+                                        const Eigen::Isometry3d& X, const Eigen::Vector3d& d,
+                                        double max_distance, double before, double after, int i) {
+  const auto hit = object.sweep(shape, X, d, max_distance);
+  auto movedBy = [&](double s) {
+    Eigen::Isometry3d Y = X;
+    Y.translation() += s * d;
+    return Y;
+  };
+  const double end = hit ? hit->distance : max_distance;
+  for (int k = 0; k < 16; ++k)
+    EXPECT_FALSE(object.collides(shape, movedBy(std::max(0.0, end * k / 16.0 - before)))) << i << " " << k;
+  if (!hit) {
+    EXPECT_FALSE(object.collides(shape, movedBy(max_distance))) << i;
+    return hit;
+  }
+  EXPECT_TRUE(object.collides(shape, movedBy(hit->distance + after))) << i << " at " << hit->distance;
+  const g::TriangleMesh& mesh = object.mesh();
+  const Eigen::Vector3d a = mesh.vertices.col(mesh.triangles(0, hit->triangle));
+  const Eigen::Vector3d b = mesh.vertices.col(mesh.triangles(1, hit->triangle));
+  const Eigen::Vector3d c = mesh.vertices.col(mesh.triangles(2, hit->triangle));
+  EXPECT_NEAR(hit->n_object.dot(hit->p_object_contact - a), 0.0, 1e-9) << i;
+  EXPECT_TRUE(g::raycastAllTriangles(mesh, hit->p_object_contact + 1e-7 * hit->n_object, -hit->n_object, 2e-7)) << i;
+  EXPECT_TRUE(hit->n_object.isApprox((b - a).cross(c - a).normalized(), 1e-9)) << i;
+  return hit;
 }
 
 // Random box sweeps at the bundled mug (holes, handle, thin walls), checked against FCL's
@@ -464,7 +522,7 @@ TEST(Proximity, SweepMatchesCollisionChecks) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> n01(0.0, 1.0);
   int hits = 0, misses = 0;
-  std::vector<double> reference_gaps;  // exact - conservative-advancement travel
+  std::vector<double> reference_gaps;  // box travel - convex hull travel
   for (int i = 0; i < samples.points.cols(); ++i) {
     const Eigen::Vector3d size(0.005 + 0.03 * u01(rng), 0.005 + 0.03 * u01(rng), 0.005 + 0.05 * u01(rng));
     const g::Shape box = g::Shape::box(size);
@@ -474,62 +532,93 @@ TEST(Proximity, SweepMatchesCollisionChecks) {
     if (object.collides(box, X)) continue;
     const Eigen::Vector3d d = (-n + 0.6 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng))).normalized();
     const double max_distance = 0.12;
-    const auto hit = object.sweep(box, X, d, max_distance);
-    auto movedBy = [&](double s) {
-      Eigen::Isometry3d Y = X;
-      Y.translation() += s * d;
-      return Y;
-    };
-    const double end = hit ? hit->distance : max_distance;
-    for (int k = 0; k < 16; ++k)
-      ASSERT_FALSE(object.collides(box, movedBy(std::max(0.0, end * k / 16.0 - 1e-6)))) << i << " " << k;
+    const auto hit = checkedSweep(object, box, X, d, max_distance, 1e-6, 2e-4, i);
     if (!hit) {
       ++misses;
-      ASSERT_FALSE(object.collides(box, movedBy(max_distance))) << i;
       continue;
     }
     ++hits;
-    ASSERT_TRUE(object.collides(box, movedBy(hit->distance + 2e-4))) << i << " at " << hit->distance;
-    // On the box (within the 1 um patch margin) and on the triangle hit.
-    const Eigen::Vector3d p_box = movedBy(hit->distance).inverse() * hit->p_object_contact;
+    // On the box (within the 1 um patch margin).
+    Eigen::Isometry3d Y = X;
+    Y.translation() += hit->distance * d;
+    const Eigen::Vector3d p_box = Y.inverse() * hit->p_object_contact;
     EXPECT_TRUE((p_box.cwiseAbs() - 0.5 * size).maxCoeff() <= 2e-6) << i << " " << p_box.transpose();
-    const Eigen::Vector3d a = mug.vertices.col(mug.triangles(0, hit->triangle));
-    const Eigen::Vector3d b = mug.vertices.col(mug.triangles(1, hit->triangle));
-    const Eigen::Vector3d c = mug.vertices.col(mug.triangles(2, hit->triangle));
-    EXPECT_NEAR(hit->n_object.dot(hit->p_object_contact - a), 0.0, 1e-9) << i;
-    const auto ray = g::raycastAllTriangles(mug, hit->p_object_contact + 1e-7 * hit->n_object,
-                                            -hit->n_object, 2e-7);
-    EXPECT_TRUE(ray) << i;
-    EXPECT_TRUE(hit->n_object.isApprox((b - a).cross(c - a).normalized(), 1e-9)) << i;
-    // The reference: the same box as a convex hull, swept by conservative advancement on FCL
-    // distance. It stops within kSweepTolerance of the surface, so not later than the exact hit
-    // but for FCL's own error: its GJK distance of a convex hull runs up to ~2e-5 m long (seen
-    // here: 2.1e-5 where the box distance is 1.9e-6 m).
-    if (i % 4 == 0) {
-      Eigen::Matrix3Xd corners(3, 8);
-      for (int k = 0; k < 8; ++k)
-        corners.col(k) = 0.5 * Eigen::Vector3d((k & 1 ? 1 : -1) * size.x(), (k & 2 ? 1 : -1) * size.y(),
-                                               (k & 4 ? 1 : -1) * size.z());
-      const auto ref = object.sweep(g::Shape::convex(corners), X, d, max_distance);
-      ASSERT_TRUE(ref) << i;
-      // Where the reference runs past the exact hit by more than that, FCL's error is the
-      // reason: the box (exact FCL box-triangle collision) already penetrates where the
-      // reference stopped (seen: 1.7e-4 m past, the convex hull's GJK distance 2.1e-4 m at
-      // the exact contact, where the box's distance is 0).
-      if (ref->distance > hit->distance + 3e-5)
-        EXPECT_TRUE(object.collides(box, movedBy(ref->distance))) << i << " reference " << ref->distance
-                                                                  << " exact " << hit->distance;
-      reference_gaps.push_back(hit->distance - ref->distance);
-    }
+    // The same box as a convex hull (GJK ray cast per triangle, a different algorithm): the
+    // same first contact, never later, and the same patch centre and triangle. Its corners are
+    // given turned by Q in the hull's frame (the hull's pose X Q^-1), so that the hull's
+    // enclosing box, whose sweep starts the ray cast, is not the box itself.
+    const Eigen::Isometry3d Q = randomRotation(rng);
+    Eigen::Matrix3Xd corners(3, 8);
+    for (int k = 0; k < 8; ++k)
+      corners.col(k) = Q * (0.5 * Eigen::Vector3d((k & 1 ? 1 : -1) * size.x(), (k & 2 ? 1 : -1) * size.y(),
+                                                  (k & 4 ? 1 : -1) * size.z()));
+    const auto ref = object.sweep(g::Shape::convex(corners), X * Q.inverse(), d, max_distance);
+    ASSERT_TRUE(ref) << i;
+    EXPECT_LE(ref->distance, hit->distance + 1e-12) << i;
+    EXPECT_GE(ref->distance, hit->distance - 1e-8) << i;
+    reference_gaps.push_back(hit->distance - ref->distance);
+    if (ref->triangle == hit->triangle)
+      EXPECT_LE((ref->p_object_contact - hit->p_object_contact).norm(), 1e-6) << i;
   }
   EXPECT_GT(hits, 400);
   EXPECT_GT(misses, 20);
-  // The reference stops within a few tolerances of the exact contact (measured over 94 sweeps:
-  // median 1.0e-5 m before it, 90 % within 1.8e-5 m, worst 6e-5 m).
-  ASSERT_GT(reference_gaps.size(), 80u);
+  // The ray cast stops within kConvexSweepTolerance (1e-9 m) of the contact (measured over 403
+  // sweeps: median 1.5e-15 m short of the box's, 90 % within 1.7e-13 m, worst 1.9e-11 m).
   std::sort(reference_gaps.begin(), reference_gaps.end());
-  EXPECT_LE(std::abs(reference_gaps[reference_gaps.size() / 2]), 2 * g::kSweepTolerance);
-  EXPECT_LE(reference_gaps[reference_gaps.size() * 9 / 10], 1e-4);  // measured 1.8e-5
+  EXPECT_LE(reference_gaps[reference_gaps.size() / 2], 1e-12);
+  EXPECT_LE(reference_gaps.back(), 1e-8);
+}
+
+// Random convex hulls (20 points of a flattened Gaussian cloud: pads, wedges, slivers) swept at
+// the bundled mug along random directions towards it, checked with the collision test alone:
+// free at every sampled point before the contact, in collision just after it, free all the way
+// on a miss; the contact point on the triangle hit and within 1 um of the hull there.
+TEST(Proximity, ConvexSweepMatchesCollisionChecks) {
+  const g::TriangleMesh mug = g::makeMug();
+  const g::ObjectProximity object(mug);
+  g::SamplingOptions so;
+  so.count = 500;
+  so.seed = 9;
+  const g::SurfaceSamples samples = g::sampleSurface(mug, so);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  int hits = 0, misses = 0;
+  for (int i = 0; i < samples.points.cols(); ++i) {
+    const Eigen::Vector3d sigma(0.003 + 0.02 * u01(rng), 0.001 + 0.01 * u01(rng), 0.005 + 0.03 * u01(rng));
+    Eigen::Matrix3Xd points(3, 20);
+    for (int k = 0; k < 20; ++k)
+      points.col(k) = sigma.cwiseProduct(Eigen::Vector3d(n01(rng), n01(rng), n01(rng)));
+    const g::Shape hull = g::Shape::convex(points);
+    const Eigen::Vector3d n = samples.normals.col(i);
+    Eigen::Isometry3d X = randomRotation(rng);
+    X.translation() = samples.points.col(i) + (0.04 + 0.03 * u01(rng)) * n;
+    if (object.collides(hull, X)) continue;
+    const Eigen::Vector3d d = (-n + 0.6 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng))).normalized();
+    const double max_distance = 0.12;
+    const auto hit = checkedSweep(object, hull, X, d, max_distance, 1e-7, 1e-6, i);
+    if (!hit) {
+      ++misses;
+      continue;
+    }
+    ++hits;
+    // Within 1 um of the hull: no face plane of it more than that below the point.
+    const g::TriangleMesh& faces = *hull.triangleMesh();
+    Eigen::Isometry3d Y = X;
+    Y.translation() += hit->distance * d;
+    const Eigen::Vector3d p = Y.inverse() * hit->p_object_contact;
+    const Eigen::Vector3d inside = faces.vertices.rowwise().mean();
+    double out = -std::numeric_limits<double>::infinity();
+    for (Eigen::Index t = 0; t < faces.triangles.cols(); ++t) {
+      const Eigen::Vector3d f0 = faces.vertices.col(faces.triangles(0, t));
+      Eigen::Vector3d fn = (faces.vertices.col(faces.triangles(1, t)) - f0).cross(faces.vertices.col(faces.triangles(2, t)) - f0).normalized();
+      if (fn.dot(inside - f0) > 0) fn = -fn;
+      out = std::max(out, fn.dot(p - f0));
+    }
+    EXPECT_LE(out, 1.1e-6) << i;
+  }
+  EXPECT_GT(hits, 150);  // measured: 188 hits, 96 misses
+  EXPECT_GT(misses, 10);
 }
 
 // Closed form on the unit cube: a capsule tilted over the +x face, a sphere off a corner.

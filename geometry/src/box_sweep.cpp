@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace graspsynth::geometry::internal {
 
@@ -40,37 +41,36 @@ bool sweepBoxTriangle(const Eigen::Vector3d& h, const Eigen::Vector3d& u,
   return true;
 }
 
-bool boxTrianglePatch(const Eigen::Vector3d& h, const Eigen::Vector3d& centre,
-                      const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
-                      const Eigen::Vector3d& e2, double margin, Eigen::Vector3d& point) {
-  // A triangle clipped by 6 planes has at most 9 vertices.
-  Eigen::Vector3d poly[12], next[12];
-  int n = 3;
-  poly[0] = v0 - centre;
-  poly[1] = v0 + e1 - centre;
-  poly[2] = v0 + e2 - centre;
-  for (int k = 0; k < 3 && n > 0; ++k)
-    for (double side : {1.0, -1.0}) {
-      // Keep side * x_k <= h_k + margin.
-      const double limit = h[k] + margin;
-      int m = 0;
-      for (int i = 0; i < n; ++i) {
-        const Eigen::Vector3d& a = poly[i];
-        const Eigen::Vector3d& b = poly[(i + 1) % n];
-        const double da = side * a[k] - limit, db = side * b[k] - limit;
-        if (da <= 0) next[m++] = a;
-        if ((da < 0 && db > 0) || (da > 0 && db < 0)) next[m++] = a + (da / (da - db)) * (b - a);
-      }
-      n = m;
-      std::copy(next, next + n, poly);
-      if (n == 0) break;
+bool polytopeTrianglePatch(const Eigen::Ref<const Eigen::Matrix3Xd>& normals,
+                           const Eigen::Ref<const Eigen::VectorXd>& offsets,
+                           const Eigen::Vector3d& centre, const Eigen::Vector3d& v0,
+                           const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double margin,
+                           Eigen::Vector3d& point) {
+  // Sutherland-Hodgman: a triangle clipped by P planes has at most 3 + P vertices.
+  const Eigen::Index planes = normals.cols();
+  thread_local std::vector<Eigen::Vector3d> poly, next;
+  poly.assign({Eigen::Vector3d(v0 - centre), Eigen::Vector3d(v0 + e1 - centre), Eigen::Vector3d(v0 + e2 - centre)});
+  for (Eigen::Index k = 0; k < planes && !poly.empty(); ++k) {
+    const Eigen::Vector3d n = normals.col(k);
+    const double limit = offsets[k] + margin;
+    next.clear();
+    const std::size_t count = poly.size();
+    for (std::size_t i = 0; i < count; ++i) {
+      const Eigen::Vector3d& a = poly[i];
+      const Eigen::Vector3d& b = poly[(i + 1) % count];
+      const double da = n.dot(a) - limit, db = n.dot(b) - limit;
+      if (da <= 0) next.push_back(a);
+      if ((da < 0 && db > 0) || (da > 0 && db < 0)) next.push_back(a + (da / (da - db)) * (b - a));
     }
+    poly.swap(next);
+  }
+  const std::size_t n = poly.size();
   if (n == 0) return false;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
   double area = 0.0;
-  for (int i = 0; i < n; ++i) mean += poly[i];
-  mean /= n;
-  for (int i = 1; i + 1 < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i) mean += poly[i];
+  mean /= static_cast<double>(n);
+  for (std::size_t i = 1; i + 1 < n; ++i) {
     const double a = (poly[i] - poly[0]).cross(poly[i + 1] - poly[0]).norm();
     sum += a * (poly[0] + poly[i] + poly[i + 1]) / 3.0;
     area += a;
@@ -78,6 +78,19 @@ bool boxTrianglePatch(const Eigen::Vector3d& h, const Eigen::Vector3d& centre,
   const double scale = (poly[0] - mean).norm() + margin;
   point = centre + (area > 1e-12 * scale * scale ? Eigen::Vector3d(sum / area) : mean);
   return true;
+}
+
+bool boxTrianglePatch(const Eigen::Vector3d& h, const Eigen::Vector3d& centre,
+                      const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                      const Eigen::Vector3d& e2, double margin, Eigen::Vector3d& point) {
+  Eigen::Matrix<double, 3, 6> normals;
+  Eigen::Matrix<double, 6, 1> offsets;
+  for (int k = 0; k < 3; ++k) {
+    normals.col(2 * k) = Eigen::Vector3d::Unit(k);
+    normals.col(2 * k + 1) = -Eigen::Vector3d::Unit(k);
+    offsets[2 * k] = offsets[2 * k + 1] = h[k];
+  }
+  return polytopeTrianglePatch(normals, offsets, centre, v0, e1, e2, margin, point);
 }
 
 }  // namespace graspsynth::geometry::internal

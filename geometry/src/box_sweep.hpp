@@ -22,6 +22,15 @@ bool sweepBoxTriangle(const Eigen::Vector3d& h, const Eigen::Vector3d& u,
                       const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                       const Eigen::Vector3d& e2, double s_max, double& s);
 
+/// Area centroid of the part of the triangle within `margin` (measured along each plane's
+/// normal) of the polytope {x : normals.col(k) . (x - centre) <= offsets[k]} (unit normals):
+/// the centre of the touching patch when the two touch. False when that part is empty.
+bool polytopeTrianglePatch(const Eigen::Ref<const Eigen::Matrix3Xd>& normals,
+                           const Eigen::Ref<const Eigen::VectorXd>& offsets,
+                           const Eigen::Vector3d& centre, const Eigen::Vector3d& v0,
+                           const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double margin,
+                           Eigen::Vector3d& point);
+
 /// Area centroid of the part of the triangle within `margin` of the box centred at `centre`
 /// (Sutherland-Hodgman clip against the six grown face planes): the centre of the touching patch
 /// when the two touch. False when that part is empty.

@@ -8,6 +8,7 @@
 
 #include "graspsynth/geometry/mass_properties.hpp"
 #include "box_sweep.hpp"
+#include "convex_sweep.hpp"
 #include "triangle_bvh.hpp"
 
 #include <Eigen/Eigenvalues>
@@ -105,6 +106,11 @@ struct Shape::Impl {
   // for distanceLowerBound.
   Eigen::Vector3d capsule_a = Eigen::Vector3d::Zero(), capsule_b = Eigen::Vector3d::Zero();
   double capsule_radius = 0.0;
+  // Convex: the axis-aligned box of the vertices and the face planes n . x <= b (unit outward
+  // n, one per hull triangle), shape frame, for the sweep.
+  Eigen::Vector3d box_centre = Eigen::Vector3d::Zero(), box_half = Eigen::Vector3d::Zero();
+  Eigen::Matrix3Xd face_normals;
+  Eigen::VectorXd face_offsets;
 
   void fitCapsule() {
     const Eigen::Matrix3Xd& points = triangle_mesh.vertices;
@@ -202,6 +208,19 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
   impl->bounding_radius = hull.vertices.colwise().norm().maxCoeff();
   impl->triangle_mesh = hull;
   impl->fitCapsule();
+  const Eigen::Vector3d lo = hull.vertices.rowwise().minCoeff(), hi = hull.vertices.rowwise().maxCoeff();
+  impl->box_centre = 0.5 * (lo + hi);
+  impl->box_half = 0.5 * (hi - lo);
+  const Eigen::Vector3d inside = hull.vertices.rowwise().mean();
+  impl->face_normals.resize(3, hull.triangles.cols());
+  impl->face_offsets.resize(hull.triangles.cols());
+  for (Eigen::Index t = 0; t < hull.triangles.cols(); ++t) {
+    const Eigen::Vector3d a = hull.vertices.col(hull.triangles(0, t));
+    Eigen::Vector3d n = (hull.vertices.col(hull.triangles(1, t)) - a).cross(hull.vertices.col(hull.triangles(2, t)) - a).normalized();
+    if (n.dot(inside - a) > 0) n = -n;
+    impl->face_normals.col(t) = n;
+    impl->face_offsets[t] = n.dot(a);
+  }
   return Shape(impl);
 }
 
@@ -738,17 +757,26 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
   const Eigen::Vector3d u = direction_object / len;
   const Eigen::Matrix3Xd& normals = impl_->rays.faceNormals();
   const Shape::Impl& si = shape.impl();
-  if (si.type == Shape::Type::Box) {
+  if (si.type == Shape::Type::Box || si.type == Shape::Type::Convex) {
+    // Polytopes, exact. Boxes: separating axes per triangle. Convex shapes: per triangle the
+    // sweep of their enclosing box first (it reaches every triangle no later than the shape:
+    // a triangle it misses within the best so far is skipped, and its contact is where the ray
+    // cast starts), then the GJK ray cast.
+    const bool box = si.type == Shape::Type::Box;
     const Eigen::Matrix3d R = X_object_shape.linear();
     const Eigen::Matrix3d Rt = R.transpose();
     const Eigen::Vector3d c = X_object_shape.translation();
-    const Eigen::Vector3d& h = si.half_extents;
-    const Eigen::Vector3d u_box = Rt * u;
+    const Eigen::Vector3d u_shape = Rt * u;
+    const Eigen::Vector3d& h = box ? si.half_extents : si.box_half;
+    const Eigen::Vector3d centre = box ? Eigen::Vector3d::Zero() : si.box_centre;
     const auto hit = impl_->rays.firstSwept(
-        c, u, R.cwiseAbs() * h, max_distance,
+        c + R * centre, u, R.cwiseAbs() * h, max_distance,
         [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
             double best, double& t) {
-          return internal::sweepBoxTriangle(h, u_box, Rt * (v0 - c), Rt * e1, Rt * e2, best, t);
+          const Eigen::Vector3d a = Rt * (v0 - c), b1 = Rt * e1, b2 = Rt * e2;
+          if (!internal::sweepBoxTriangle(h, u_shape, a - centre, b1, b2, best, t)) return false;
+          return box || internal::sweepConvexTriangle(si.triangle_mesh.vertices, u_shape, a, b1, b2, t,
+                                                      best, kConvexSweepTolerance, t);
         });
     if (!hit) return std::nullopt;
     SweepHit out;
@@ -756,20 +784,21 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     out.triangle = hit->second;
     out.n_object = normals.col(hit->second);
     const TriangleMesh& m = impl_->mesh;
-    const Eigen::Vector3d a = m.vertices.col(m.triangles(0, hit->second));
-    const Eigen::Vector3d e1 = m.vertices.col(m.triangles(1, hit->second)) - a;
-    const Eigen::Vector3d e2 = m.vertices.col(m.triangles(2, hit->second)) - a;
-    Eigen::Vector3d p_box;
-    // The patch of the first triangle within 1 um of the box at the contact (never empty in
-    // exact arithmetic; the nearest vertex otherwise).
-    if (!internal::boxTrianglePatch(h, out.distance * u_box, Rt * (a - c), Rt * e1, Rt * e2,
-                                    1e-6, p_box)) {
-      p_box = Rt * (a - c);
+    const Eigen::Vector3d a = Rt * (m.vertices.col(m.triangles(0, hit->second)) - c);
+    const Eigen::Vector3d e1 = Rt * (m.vertices.col(m.triangles(1, hit->second)) - m.vertices.col(m.triangles(0, hit->second)));
+    const Eigen::Vector3d e2 = Rt * (m.vertices.col(m.triangles(2, hit->second)) - m.vertices.col(m.triangles(0, hit->second)));
+    const Eigen::Vector3d at = out.distance * u_shape;
+    // The centre of the patch of the first triangle within 1 um of the shape at the contact (a
+    // flat pad on a flat face touches a whole patch; never empty in exact arithmetic; the
+    // nearest vertex otherwise).
+    Eigen::Vector3d p_shape;
+    if (!(box ? internal::boxTrianglePatch(h, at, a, e1, e2, 1e-6, p_shape)
+              : internal::polytopeTrianglePatch(si.face_normals, si.face_offsets, at, a, e1, e2, 1e-6, p_shape))) {
+      p_shape = a;
       for (const Eigen::Vector3d& v : {Eigen::Vector3d(a + e1), Eigen::Vector3d(a + e2)})
-        if ((Rt * (v - c) - out.distance * u_box).norm() < (p_box - out.distance * u_box).norm())
-          p_box = Rt * (v - c);
+        if ((v - at).norm() < (p_shape - at).norm()) p_shape = v;
     }
-    out.p_object_contact = c + R * p_box;
+    out.p_object_contact = c + R * p_shape;
     return out;
   }
   // Conservative advancement: moving by less than the distance cannot reach the surface. Far

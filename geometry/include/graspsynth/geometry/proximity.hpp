@@ -111,8 +111,11 @@ struct PenetrationResult {
   int triangle = -1;         ///< object triangle of that contact
 };
 
-/// Gap at which sweep()'s conservative advancement (shapes other than boxes) stops, m.
+/// Gap at which sweep()'s conservative advancement (round shapes and meshes) stops, m.
 constexpr double kSweepTolerance = 1.0e-5;
+
+/// Gap within which sweep()'s ray cast of a convex shape counts as contact, m.
+constexpr double kConvexSweepTolerance = 1.0e-9;
 
 /// Conservative advancement (sweep(), the planner's closing of rotating fingers) steps on the
 /// cheap distanceLowerBound() while it exceeds this, on the exact distance() below it, m.
@@ -189,10 +192,15 @@ class ObjectProximity {
   /// path is free. distance = 0 when the shape touches or intersects the object at the start.
   /// Boxes are exact (separating axes per triangle on the library's AABB tree, nearest entry
   /// first) and the contact point is the centre of the touching patch on the first triangle.
-  /// Other shapes use conservative advancement on distance() and report the first s found at
-  /// which the shape is within kSweepTolerance of the surface (its nearest point as contact);
-  /// FCL's GJK distance of convex and capsule shapes runs up to ~3e-5 m long, so such a stop
-  /// may overlap the surface by that much.
+  /// Convex shapes are exact too (per triangle a GJK ray cast on the Minkowski difference,
+  /// after the sweep of the shape's enclosing box, which skips triangles and starts the cast):
+  /// the first s at which the shape is within kConvexSweepTolerance of a triangle, never later
+  /// than the contact; the contact point is the centre of the touching patch as for boxes.
+  /// Spheres, capsules, cylinders and meshes use conservative
+  /// advancement on distance() and report the first s found at which the shape is within
+  /// kSweepTolerance of the surface (its nearest point as contact); FCL's GJK distance of
+  /// capsule shapes runs up to ~3e-5 m long, so such a stop may overlap the surface by that
+  /// much.
   std::optional<SweepHit> sweep(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
                                 const Eigen::Vector3d& direction_object,
                                 double max_distance) const;

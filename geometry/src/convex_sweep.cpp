@@ -1,0 +1,194 @@
+#include "convex_sweep.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace graspsynth::geometry::internal {
+namespace {
+
+// A support point of M = triangle - polytope: p = a - h for a vertex a of the triangle and h of
+// the polytope.
+struct SupportPoint {
+  Eigen::Vector3d p;
+  std::int64_t key;  // (triangle vertex, polytope vertex): equal keys, equal points
+};
+
+// Closest point to the origin of conv(q[0..n-1]) (Ericson, Real-Time Collision Detection, 5.1.2,
+// 5.1.5, 5.1.6 with the origin as the query point). Writes the barycentric weights of the points
+// (zero for those the closest point does not need) and returns the closest point. Degenerate simplices (coincident,
+// collinear, coplanar points) fall to their lower-dimensional faces.
+Eigen::Vector3d closestOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double w[2]) {
+  const Eigen::Vector3d ab = b - a;
+  const double len2 = ab.squaredNorm();
+  double t = len2 > 0 ? -a.dot(ab) / len2 : 0.0;
+  t = t < 0 ? 0.0 : (t > 1 ? 1.0 : t);
+  w[0] = 1.0 - t;
+  w[1] = t;
+  return a + t * ab;
+}
+
+Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                  const Eigen::Vector3d& c, double w[3]) {
+  const Eigen::Vector3d ab = b - a, ac = c - a;
+  const double d1 = -ab.dot(a), d2 = -ac.dot(a);
+  if (d1 <= 0 && d2 <= 0) return w[0] = 1, w[1] = w[2] = 0, a;
+  const double d3 = -ab.dot(b), d4 = -ac.dot(b);
+  if (d3 >= 0 && d4 <= d3) return w[1] = 1, w[0] = w[2] = 0, b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double t = d1 / (d1 - d3);
+    w[0] = 1 - t, w[1] = t, w[2] = 0;
+    return a + t * ab;
+  }
+  const double d5 = -ab.dot(c), d6 = -ac.dot(c);
+  if (d6 >= 0 && d5 <= d6) return w[2] = 1, w[0] = w[1] = 0, c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double t = d2 / (d2 - d6);
+    w[0] = 1 - t, w[1] = 0, w[2] = t;
+    return a + t * ac;
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) {
+    const double t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    w[0] = 0, w[1] = 1 - t, w[2] = t;
+    return b + t * (c - b);
+  }
+  const double sum = va + vb + vc;  // |ab x ac|^2: zero for a collinear triangle
+  if (!(sum > 1e-30 * ab.squaredNorm() * ac.squaredNorm())) {
+    // Collinear: the nearest of the three edges.
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d out = a;
+    const Eigen::Vector3d* pts[3] = {&a, &b, &c};
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3;
+      double ws[2];
+      const Eigen::Vector3d q = closestOnSegment(*pts[i], *pts[j], ws);
+      if (q.squaredNorm() < best) {
+        best = q.squaredNorm();
+        out = q;
+        w[0] = w[1] = w[2] = 0;
+        w[i] = ws[0];
+        w[j] = ws[1];
+      }
+    }
+    return out;
+  }
+  const double v = vb / sum, t = vc / sum;
+  w[0] = 1 - v - t, w[1] = v, w[2] = t;
+  return a + v * ab + t * ac;
+}
+
+// Tetrahedron: the origin inside (or on it) gives the origin; otherwise the nearest of the faces
+// whose plane has the origin on the side away from the fourth vertex (all four when it is flat).
+Eigen::Vector3d closestOnTetrahedron(const Eigen::Vector3d q[4], double w[4]) {
+  static constexpr int kFace[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};  // opposite i
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d out = Eigen::Vector3d::Zero();
+  bool outside_any = false;
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector3d& a = q[kFace[i][0]];
+    const Eigen::Vector3d& b = q[kFace[i][1]];
+    const Eigen::Vector3d& c = q[kFace[i][2]];
+    const Eigen::Vector3d n = (b - a).cross(c - a);
+    const double side_origin = -a.dot(n), side_opposite = (q[i] - a).dot(n);
+    const bool flat = std::abs(side_opposite) <= 1e-12 * n.norm() * (q[i] - a).norm();
+    if (!flat && side_origin * side_opposite >= 0) continue;  // the origin is on the inner side
+    outside_any = true;
+    double wf[3];
+    const Eigen::Vector3d p = closestOnTriangle(a, b, c, wf);
+    if (p.squaredNorm() < best) {
+      best = p.squaredNorm();
+      out = p;
+      w[0] = w[1] = w[2] = w[3] = 0;
+      for (int k = 0; k < 3; ++k) w[kFace[i][k]] = wf[k];
+    }
+  }
+  if (!outside_any) {
+    w[0] = w[1] = w[2] = w[3] = 0.25;  // inside
+    return Eigen::Vector3d::Zero();
+  }
+  return out;
+}
+
+}  // namespace
+
+bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& u,
+                         const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                         const Eigen::Vector3d& e2, double s_start, double s_max,
+                         double tolerance, double& s) {
+  const Eigen::Vector3d tri[3] = {v0, v0 + e1, v0 + e2};
+  const Eigen::Index nv = vertices.cols();
+  auto support = [&](const Eigen::Vector3d& d) {
+    int ia = 0;
+    double best_a = d.dot(tri[0]);
+    for (int i = 1; i < 3; ++i) {
+      const double x = d.dot(tri[i]);
+      if (x > best_a) best_a = x, ia = i;
+    }
+    Eigen::Index ih = 0;
+    double best_h = d.dot(vertices.col(0));
+    for (Eigen::Index j = 1; j < nv; ++j) {
+      const double x = d.dot(vertices.col(j));
+      if (x < best_h) best_h = x, ih = j;
+    }
+    return SupportPoint{tri[ia] - vertices.col(ih), static_cast<std::int64_t>(ia) * nv + ih};
+  };
+  const double tol2 = tolerance * tolerance;
+  double lambda = s_start;
+  Eigen::Vector3d x = lambda * u;
+  SupportPoint simplex[4];
+  int n = 0;
+  Eigen::Vector3d v = x - (tri[0] - vertices.col(0));  // x minus some point of M
+  auto finish = [&] {
+    s = lambda;
+    return true;
+  };
+  double last_v2 = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < 64; ++it) {
+    const double v2 = v.squaredNorm();
+    if (v2 <= tol2) return finish();
+    const SupportPoint p = support(v);
+    const double vw = v.dot(x - p.p);
+    bool advanced = false;
+    if (vw > 0) {
+      // The plane v . y = h_M(v) has all of M behind it and x in front: the ray reaches M no
+      // sooner than where it crosses that plane.
+      const double vr = v.dot(u);
+      if (vr >= 0) return false;
+      lambda -= vw / vr;
+      if (lambda > s_max) return false;
+      x = lambda * u;
+      advanced = true;
+    }
+    bool known = false;
+    for (int i = 0; i < n; ++i) known = known || simplex[i].key == p.key;
+    // A support point already in the simplex, with x not moved, or no decrease of |v|: the
+    // simplex is as near as M gets (to rounding), so x is within |v| of M.
+    if (!advanced && (known || v2 >= last_v2)) return finish();
+    // (The first v is no simplex's, so the first simplex may be farther.)
+    last_v2 = advanced || n == 0 ? std::numeric_limits<double>::infinity() : v2;
+    if (!known) simplex[n++] = p;
+    // v: the point of conv(x - p_i) nearest the origin; keep the points it needs.
+    Eigen::Vector3d q[4];
+    for (int i = 0; i < n; ++i) q[i] = x - simplex[i].p;
+    double wn[4] = {0, 0, 0, 0};
+    switch (n) {
+      case 1: v = q[0], wn[0] = 1; break;
+      case 2: v = closestOnSegment(q[0], q[1], wn); break;
+      case 3: v = closestOnTriangle(q[0], q[1], q[2], wn); break;
+      default: v = closestOnTetrahedron(q, wn); break;
+    }
+    if (n == 4 && v.isZero(0.0)) return finish();  // x inside the tetrahedron, so in M
+    int m = 0;
+    for (int i = 0; i < n; ++i)
+      if (wn[i] > 0) simplex[m++] = simplex[i];
+    n = m;
+  }
+  return finish();  // no convergence: a contact at lambda, never later than the true one
+}
+
+}  // namespace graspsynth::geometry::internal

@@ -1,0 +1,28 @@
+// Exact translational sweep of a convex polytope against one triangle: GJK ray casting on their
+// Minkowski difference (van den Bergen, "Ray casting against general convex objects with
+// application to continuous collision detection", 2004). Internal to the geometry library
+// (ObjectProximity::sweep of convex shapes).
+//
+// Everything is in the polytope's frame: its vertices are the columns of `vertices`, the
+// triangle's are v0, v0 + e1, v0 + e2.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace graspsynth::geometry::internal {
+
+/// Smallest s in [s_start, s_max] at which the polytope translated by s * u touches the closed
+/// triangle (within `tolerance`), for an s_start no later than that (0, or a lower bound such as
+/// the sweep of an enclosing box); false when it does not within s_max.
+///
+/// The ray s * u is cast at M = triangle - polytope: each step either advances s to the plane of
+/// M's support along the current direction (every point of M is behind it, so s never passes
+/// the first contact) or refines a simplex of support points of M, until the ray's point is
+/// within `tolerance` of it. After numerical trouble (no progress within the step limit) it
+/// reports a contact at the s reached: never later than the true one.
+bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& u,
+                         const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                         const Eigen::Vector3d& e2, double s_start, double s_max,
+                         double tolerance, double& s);
+
+}  // namespace graspsynth::geometry::internal
