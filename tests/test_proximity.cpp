@@ -887,3 +887,39 @@ TEST(Proximity, BadInput) {
   expectThrow([&] { g::ObjectProximity o(g::makeBox({1, 1, 1}), options); },
               "distance_bv: OBB does not support distance");
 }
+
+// Collision of convex shapes (the convex sweep's GJK held at the start) against FCL's mesh-mesh
+// collision of the same hull as a mesh, at random poses across the bundled mug's surface (half
+// within 4 cm in front of it to 2 cm behind), and of a hull barely clear of or into a face.
+TEST(Proximity, ConvexCollidesMatchesMeshCollision) {
+  const g::TriangleMesh mug = g::makeMug();
+  const g::ObjectProximity object(mug);
+  g::SamplingOptions so;
+  so.count = 1500;
+  so.seed = 4;
+  const g::SurfaceSamples samples = g::sampleSurface(mug, so);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  int colliding = 0;
+  for (int i = 0; i < samples.points.cols(); ++i) {
+    Eigen::Matrix3Xd points(3, 16);
+    for (int k = 0; k < 16; ++k)
+      points.col(k) = Eigen::Vector3d(0.01 * n01(rng), 0.003 * n01(rng), 0.02 * n01(rng));
+    const g::Shape hull = g::Shape::convex(points);
+    const g::Shape mesh = g::Shape::mesh(*hull.triangleMesh());
+    Eigen::Isometry3d X = randomRotation(rng);
+    X.translation() = samples.points.col(i) + 0.06 * (u01(rng) - 0.3) * samples.normals.col(i);
+    const bool hit = object.collides(hull, X);
+    EXPECT_EQ(hit, object.collides(mesh, X)) << i;
+    colliding += hit ? 1 : 0;
+  }
+  EXPECT_GT(colliding, 300);
+  EXPECT_LT(colliding, 1300);  // measured: 1115 of 1500
+  // A tetrahedron with its apex 1 um above / below the cube's +x face.
+  const g::ObjectProximity cube(g::makeBox({1, 1, 1}));
+  const Eigen::Matrix<double, 3, 4> tetra = (Eigen::Matrix<double, 3, 4>() << 0, 0.1, 0.1, 0.1,
+                                             0, 0.1, -0.1, 0, 0, -0.1, -0.1, 0.1).finished();
+  EXPECT_FALSE(cube.collides(g::Shape::convex(tetra), at({0.5 + 1e-6, 0.2, 0.1})));
+  EXPECT_TRUE(cube.collides(g::Shape::convex(tetra), at({0.5 - 1e-6, 0.2, 0.1})));
+}

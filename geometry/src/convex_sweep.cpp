@@ -191,4 +191,10 @@ bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d
   return finish();  // no convergence: a contact at lambda, never later than the true one
 }
 
+bool convexTouchesTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
+                           const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double tolerance) {
+  double s;
+  return sweepConvexTriangle(vertices, Eigen::Vector3d::UnitX(), v0, e1, e2, 0.0, 0.0, tolerance, s);
+}
+
 }  // namespace graspsynth::geometry::internal

@@ -25,4 +25,9 @@ bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d
                          const Eigen::Vector3d& e2, double s_start, double s_max,
                          double tolerance, double& s);
 
+/// Whether the polytope and the closed triangle intersect or come within `tolerance` (the ray
+/// cast above held at s = 0: any separating plane it finds says no). Numerical trouble says yes.
+bool convexTouchesTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
+                           const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double tolerance);
+
 }  // namespace graspsynth::geometry::internal

@@ -472,6 +472,13 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
       [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return placed.boxGap(lo, hi) <= 0; },
       [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
         if (placed.triangleGap(v0, e1, e2) > 0) return false;
+        if (si.type == Shape::Type::Convex) {
+          // The GJK of the convex sweep, held at the start (libccd's is several times slower).
+          const Eigen::Matrix3d Rt = X_object_shape.linear().transpose();
+          hit = internal::convexTouchesTriangle(si.triangle_mesh.vertices, Rt * (v0 - X_object_shape.translation()),
+                                                Rt * e1, Rt * e2, kConvexSweepTolerance);
+          return hit;
+        }
         hit = withFclShape(si, [&](const auto& fs) {
           return solver.shapeTriangleIntersect(fs, X_object_shape, vertex(impl_->mesh, t, 0),
                                                vertex(impl_->mesh, t, 1), vertex(impl_->mesh, t, 2),
