@@ -923,3 +923,39 @@ TEST(Proximity, ConvexCollidesMatchesMeshCollision) {
   EXPECT_FALSE(cube.collides(g::Shape::convex(tetra), at({0.5 + 1e-6, 0.2, 0.1})));
   EXPECT_TRUE(cube.collides(g::Shape::convex(tetra), at({0.5 - 1e-6, 0.2, 0.1})));
 }
+
+// Distance of convex shapes (the library's GJK per triangle) against FCL's mesh-mesh distance
+// of the same hull as a mesh (triangle-triangle distances, exact), at random poses up to 3 cm in
+// front of the bundled mug's surface: the same distance, nearest points that far apart, the
+// object's on the triangle reported.
+TEST(Proximity, ConvexDistanceMatchesMeshDistance) {
+  const g::TriangleMesh mug = g::makeMug();
+  const g::ObjectProximity object(mug);
+  g::SamplingOptions so;
+  so.count = 400;
+  so.seed = 6;
+  const g::SurfaceSamples samples = g::sampleSurface(mug, so);
+  std::mt19937_64 rng(10);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  int separated = 0;
+  for (int i = 0; i < samples.points.cols(); ++i) {
+    Eigen::Matrix3Xd points(3, 16);
+    for (int k = 0; k < 16; ++k)
+      points.col(k) = Eigen::Vector3d(0.005 * n01(rng), 0.002 * n01(rng), 0.01 * n01(rng));
+    const g::Shape hull = g::Shape::convex(points);
+    const g::Shape mesh = g::Shape::mesh(*hull.triangleMesh());
+    Eigen::Isometry3d X = randomRotation(rng);
+    X.translation() = samples.points.col(i) + (0.005 + 0.03 * u01(rng)) * samples.normals.col(i);
+    const g::DistanceResult a = object.distance(hull, X), b = object.distance(mesh, X);
+    ASSERT_EQ(a.colliding, b.colliding) << i;
+    if (a.colliding) continue;
+    ++separated;
+    EXPECT_NEAR(a.distance, b.distance, 1e-9) << i;
+    EXPECT_NEAR((a.p_object_on_object - a.p_object_on_shape).norm(), a.distance, 1e-9) << i;
+    ASSERT_GE(a.triangle, 0);
+    const Eigen::Vector3d v = mug.vertices.col(mug.triangles(0, a.triangle));
+    EXPECT_NEAR(object.faceNormals().col(a.triangle).dot(a.p_object_on_object - v), 0.0, 1e-12) << i;
+  }
+  EXPECT_GT(separated, 200);
+}

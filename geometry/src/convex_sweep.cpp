@@ -114,15 +114,12 @@ Eigen::Vector3d closestOnTetrahedron(const Eigen::Vector3d q[4], double w[4]) {
   return out;
 }
 
-}  // namespace
-
-bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& u,
-                         const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
-                         const Eigen::Vector3d& e2, double s_start, double s_max,
-                         double tolerance, double& s) {
-  const Eigen::Vector3d tri[3] = {v0, v0 + e1, v0 + e2};
-  const Eigen::Index nv = vertices.cols();
-  auto support = [&](const Eigen::Vector3d& d) {
+// Support of M = triangle - polytope in direction d: the triangle's vertex farthest along d
+// minus the polytope's farthest along -d.
+struct MinkowskiSupport {
+  const Eigen::Matrix3Xd& vertices;
+  Eigen::Vector3d tri[3];
+  SupportPoint operator()(const Eigen::Vector3d& d) const {
     int ia = 0;
     double best_a = d.dot(tri[0]);
     for (int i = 1; i < 3; ++i) {
@@ -131,12 +128,43 @@ bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d
     }
     Eigen::Index ih = 0;
     double best_h = d.dot(vertices.col(0));
-    for (Eigen::Index j = 1; j < nv; ++j) {
+    for (Eigen::Index j = 1; j < vertices.cols(); ++j) {
       const double x = d.dot(vertices.col(j));
       if (x < best_h) best_h = x, ih = j;
     }
-    return SupportPoint{tri[ia] - vertices.col(ih), static_cast<std::int64_t>(ia) * nv + ih};
-  };
+    return SupportPoint{tri[ia] - vertices.col(ih), static_cast<std::int64_t>(ia) * vertices.cols() + ih};
+  }
+};
+
+// v = the point of conv(x - p_i) nearest the origin; writes the weights, returns v.
+Eigen::Vector3d closestOnSimplex(const Eigen::Vector3d& x, const SupportPoint* simplex, int n, double w[4]) {
+  Eigen::Vector3d q[4];
+  for (int i = 0; i < n; ++i) q[i] = x - simplex[i].p;
+  w[0] = w[1] = w[2] = w[3] = 0;
+  switch (n) {
+    case 1: w[0] = 1; return q[0];
+    case 2: return closestOnSegment(q[0], q[1], w);
+    case 3: return closestOnTriangle(q[0], q[1], q[2], w);
+    default: return closestOnTetrahedron(q, w);
+  }
+}
+
+// Keeps the simplex points with positive weight (and their weights, in order).
+int reduce(SupportPoint* simplex, int n, double w[4]) {
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    if (w[i] > 0) simplex[m] = simplex[i], w[m] = w[i], ++m;
+  return m;
+}
+
+}  // namespace
+
+bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& u,
+                         const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                         const Eigen::Vector3d& e2, double s_start, double s_max,
+                         double tolerance, double& s) {
+  const MinkowskiSupport support{vertices, {v0, v0 + e1, v0 + e2}};
+  const Eigen::Vector3d* tri = support.tri;
   const double tol2 = tolerance * tolerance;
   double lambda = s_start;
   Eigen::Vector3d x = lambda * u;
@@ -173,22 +201,48 @@ bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d
     last_v2 = advanced || n == 0 ? std::numeric_limits<double>::infinity() : v2;
     if (!known) simplex[n++] = p;
     // v: the point of conv(x - p_i) nearest the origin; keep the points it needs.
-    Eigen::Vector3d q[4];
-    for (int i = 0; i < n; ++i) q[i] = x - simplex[i].p;
-    double wn[4] = {0, 0, 0, 0};
-    switch (n) {
-      case 1: v = q[0], wn[0] = 1; break;
-      case 2: v = closestOnSegment(q[0], q[1], wn); break;
-      case 3: v = closestOnTriangle(q[0], q[1], q[2], wn); break;
-      default: v = closestOnTetrahedron(q, wn); break;
-    }
+    double w[4];
+    v = closestOnSimplex(x, simplex, n, w);
     if (n == 4 && v.isZero(0.0)) return finish();  // x inside the tetrahedron, so in M
-    int m = 0;
-    for (int i = 0; i < n; ++i)
-      if (wn[i] > 0) simplex[m++] = simplex[i];
-    n = m;
+    n = reduce(simplex, n, w);
   }
   return finish();  // no convergence: a contact at lambda, never later than the true one
+}
+
+double convexTriangleDistance(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
+                              const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                              Eigen::Vector3d& on_polytope, Eigen::Vector3d& on_triangle) {
+  const MinkowskiSupport support{vertices, {v0, v0 + e1, v0 + e2}};
+  const Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  SupportPoint simplex[4];
+  double w[4] = {1, 0, 0, 0};
+  simplex[0] = support(-(support.tri[0] - vertices.col(0)));
+  int n = 1;
+  Eigen::Vector3d v = x - simplex[0].p;
+  double last_v2 = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < 64; ++it) {
+    const double v2 = v.squaredNorm();
+    if (v2 == 0.0) return 0.0;  // the origin in M: they intersect
+    const SupportPoint p = support(v);
+    // |v| is an upper bound of the distance, v . (x - p) / |v| a lower one.
+    const double vw = v.dot(x - p.p);
+    bool known = false;
+    for (int i = 0; i < n; ++i) known = known || simplex[i].key == p.key;
+    if (known || v2 - vw <= 1e-10 * v2 || v2 >= last_v2) break;
+    last_v2 = v2;
+    simplex[n++] = p;
+    v = closestOnSimplex(x, simplex, n, w);
+    if (n == 4 && v.isZero(0.0)) return 0.0;
+    n = reduce(simplex, n, w);
+  }
+  on_polytope.setZero();
+  on_triangle.setZero();
+  const Eigen::Index nv = vertices.cols();
+  for (int i = 0; i < n; ++i) {
+    on_triangle += w[i] * support.tri[simplex[i].key / nv];
+    on_polytope += w[i] * vertices.col(simplex[i].key % nv);
+  }
+  return v.norm();
 }
 
 bool convexTouchesTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,

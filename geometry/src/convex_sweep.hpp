@@ -30,4 +30,11 @@ bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d
 bool convexTouchesTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
                            const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double tolerance);
 
+/// Distance between the polytope and the closed triangle (0 when they intersect), by GJK with
+/// the same simplex routines, to a relative error of 1e-10; the nearest points of each (in the
+/// same frame) when positive.
+double convexTriangleDistance(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
+                              const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                              Eigen::Vector3d& on_polytope, Eigen::Vector3d& on_triangle);
+
 }  // namespace graspsynth::geometry::internal

@@ -576,7 +576,9 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
   }
   // Nearest first on the AABB tree; a box (or triangle) is pruned when its separating-axis
   // gap to the shape, a lower bound of their distance, cannot improve the best by more than the
-  // tolerance. Per triangle FCL's GJK (the solver and tolerance fcl::distance uses above).
+  // tolerance. Per triangle: convex shapes the library's GJK (convex_sweep), round shapes their
+  // closed form where it applies, else FCL's GJK (the solver and tolerance fcl::distance uses
+  // above).
   const Shape::Impl& si = shape.impl();
   const PlacedShape placed(si, X);
   const bool round = isRound(si.type);
@@ -604,13 +606,21 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
   }
   fcl::detail::GJKSolver_indep<double> solver;
   solver.gjk_tolerance = fcl::DistanceRequestd().distance_tolerance;
+  const Eigen::Matrix3d R = X.linear(), Rt = R.transpose();
+  const Eigen::Vector3d c = X.translation();
   const double tol = options.distance_tolerance;
   double best = std::numeric_limits<double>::infinity();
   auto test = [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
     if (std::max(0.0, placed.triangleGap(v0, e1, e2)) + tol > best) return;
     double d = -1, lower = -std::numeric_limits<double>::infinity();
     Eigen::Vector3d on_shape, on_triangle;
-    if (!round || !exact(v0, e1, e2, lower, d, on_shape, on_triangle)) {
+    if (si.type == Shape::Type::Convex) {
+      // The GJK of the convex sweep, in the shape's frame (its nearest point stays there, as
+      // FCL's does).
+      d = internal::convexTriangleDistance(si.triangle_mesh.vertices, Rt * (v0 - c), Rt * e1, Rt * e2,
+                                           on_shape, on_triangle);
+      on_triangle = c + R * on_triangle;
+    } else if (!round || !exact(v0, e1, e2, lower, d, on_shape, on_triangle)) {
       if (std::max(0.0, lower) + tol > best) return;
       withFclShape(si, [&](const auto& fs) {
         return solver.shapeTriangleDistance(fs, X, vertex(mesh, t, 0), vertex(mesh, t, 1),
