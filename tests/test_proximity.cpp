@@ -478,6 +478,16 @@ TEST(Proximity, SweepClosedForm) {
   }
 }
 
+// The convex hull of `count` points of a Gaussian cloud with per-axis deviations sigma (a pad, a
+// wedge, a sliver), drawn in order.
+g::Shape randomHull(std::mt19937_64& rng, const Eigen::Vector3d& sigma, int count) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::Matrix3Xd points(3, count);
+  for (int k = 0; k < count; ++k)
+    for (int r = 0; r < 3; ++r) points(r, k) = sigma[r] * n01(rng);
+  return g::Shape::convex(points);
+}
+
 // A sweep of `shape` from X along the unit d, checked with the collision test: free at 16 points
 // up to the contact (each `before` short of it), in collision `after` past it, free all the way
 // on a miss; the contact point on the triangle hit, whose normal it reports.
@@ -586,10 +596,7 @@ TEST(Proximity, ConvexSweepMatchesCollisionChecks) {
   int hits = 0, misses = 0;
   for (int i = 0; i < samples.points.cols(); ++i) {
     const Eigen::Vector3d sigma(0.003 + 0.02 * u01(rng), 0.001 + 0.01 * u01(rng), 0.005 + 0.03 * u01(rng));
-    Eigen::Matrix3Xd points(3, 20);
-    for (int k = 0; k < 20; ++k)
-      points.col(k) = sigma.cwiseProduct(Eigen::Vector3d(n01(rng), n01(rng), n01(rng)));
-    const g::Shape hull = g::Shape::convex(points);
+    const g::Shape hull = randomHull(rng, sigma, 20);
     const Eigen::Vector3d n = samples.normals.col(i);
     Eigen::Isometry3d X = randomRotation(rng);
     X.translation() = samples.points.col(i) + (0.04 + 0.03 * u01(rng)) * n;
@@ -617,7 +624,7 @@ TEST(Proximity, ConvexSweepMatchesCollisionChecks) {
     }
     EXPECT_LE(out, 1.1e-6) << i;
   }
-  EXPECT_GT(hits, 150);  // measured: 188 hits, 96 misses
+  EXPECT_GT(hits, 150);  // measured: 192 hits, 96 misses
   EXPECT_GT(misses, 10);
 }
 
@@ -903,10 +910,7 @@ TEST(Proximity, ConvexCollidesMatchesMeshCollision) {
   std::normal_distribution<double> n01(0.0, 1.0);
   int colliding = 0;
   for (int i = 0; i < samples.points.cols(); ++i) {
-    Eigen::Matrix3Xd points(3, 16);
-    for (int k = 0; k < 16; ++k)
-      points.col(k) = Eigen::Vector3d(0.01 * n01(rng), 0.003 * n01(rng), 0.02 * n01(rng));
-    const g::Shape hull = g::Shape::convex(points);
+    const g::Shape hull = randomHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), 16);
     const g::Shape mesh = g::Shape::mesh(*hull.triangleMesh());
     Eigen::Isometry3d X = randomRotation(rng);
     X.translation() = samples.points.col(i) + 0.06 * (u01(rng) - 0.3) * samples.normals.col(i);
@@ -915,7 +919,7 @@ TEST(Proximity, ConvexCollidesMatchesMeshCollision) {
     colliding += hit ? 1 : 0;
   }
   EXPECT_GT(colliding, 300);
-  EXPECT_LT(colliding, 1300);  // measured: 1115 of 1500
+  EXPECT_LT(colliding, 1300);  // measured: 1119 of 1500
   // A tetrahedron with its apex 1 um above / below the cube's +x face.
   const g::ObjectProximity cube(g::makeBox({1, 1, 1}));
   const Eigen::Matrix<double, 3, 4> tetra = (Eigen::Matrix<double, 3, 4>() << 0, 0.1, 0.1, 0.1,
@@ -940,10 +944,7 @@ TEST(Proximity, ConvexDistanceMatchesMeshDistance) {
   std::normal_distribution<double> n01(0.0, 1.0);
   int separated = 0;
   for (int i = 0; i < samples.points.cols(); ++i) {
-    Eigen::Matrix3Xd points(3, 16);
-    for (int k = 0; k < 16; ++k)
-      points.col(k) = Eigen::Vector3d(0.005 * n01(rng), 0.002 * n01(rng), 0.01 * n01(rng));
-    const g::Shape hull = g::Shape::convex(points);
+    const g::Shape hull = randomHull(rng, Eigen::Vector3d(0.005, 0.002, 0.01), 16);
     const g::Shape mesh = g::Shape::mesh(*hull.triangleMesh());
     Eigen::Isometry3d X = randomRotation(rng);
     X.translation() = samples.points.col(i) + (0.005 + 0.03 * u01(rng)) * samples.normals.col(i);
@@ -957,5 +958,5 @@ TEST(Proximity, ConvexDistanceMatchesMeshDistance) {
     const Eigen::Vector3d v = mug.vertices.col(mug.triangles(0, a.triangle));
     EXPECT_NEAR(object.faceNormals().col(a.triangle).dot(a.p_object_on_object - v), 0.0, 1e-12) << i;
   }
-  EXPECT_GT(separated, 200);
+  EXPECT_GT(separated, 200);  // measured: 294 of 400
 }
