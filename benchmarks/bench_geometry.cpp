@@ -226,18 +226,21 @@ BENCHMARK(BM_RaycastBruteForce)->DenseRange(0, 0)->Unit(benchmark::kMicrosecond)
 
 // Finger sweeps: a parallel-jaw finger box (2 x 1.2 x 5 cm) at the finger-closing rays' start,
 // turned at random, swept along the ray up to 10 cm. Arg 1: 0 = the exact box sweep (separating
-// axes on the AABB tree), 1 = the same box as a convex hull, which sweep() moves by conservative
-// advancement on FCL distance (the closing method before the sweep; the reference).
+// axes on the AABB tree), 1 = the same box as a convex hull (a GJK ray cast per triangle after
+// the hull's enclosing box's sweep), its corners given turned by a fixed rotation Q in the hull's
+// frame and the pose turned back, so that the enclosing box is not the box itself.
 void BM_SweepFinger(benchmark::State& state) {
   const int object = static_cast<int>(state.range(0));
   const Fixture& f = fixture(object);
   const g::ObjectProximity proximity(f.mesh);
   const Eigen::Vector3d size(0.02, 0.012, 0.05);
+  const bool box = state.range(1) == 0;
+  const Eigen::Matrix3d Q = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   Eigen::Matrix3Xd corners(3, 8);
   for (int c = 0; c < 8; ++c)
-    corners.col(c) = 0.5 * Eigen::Vector3d((c & 1 ? 1 : -1) * size.x(), (c & 2 ? 1 : -1) * size.y(),
-                                           (c & 4 ? 1 : -1) * size.z());
-  const g::Shape shape = state.range(1) == 0 ? g::Shape::box(size) : g::Shape::convex(corners);
+    corners.col(c) = Q * (0.5 * Eigen::Vector3d((c & 1 ? 1 : -1) * size.x(), (c & 2 ? 1 : -1) * size.y(),
+                                                (c & 4 ? 1 : -1) * size.z()));
+  const g::Shape shape = box ? g::Shape::box(size) : g::Shape::convex(corners);
   std::mt19937_64 rng(46);
   std::normal_distribution<double> n(0.0, 1.0);
   std::vector<Eigen::Isometry3d> poses;
@@ -245,6 +248,7 @@ void BM_SweepFinger(benchmark::State& state) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.linear() = Eigen::Quaterniond(n(rng), n(rng), n(rng), n(rng)).normalized().toRotationMatrix();
     X.translation() = ray.first;
+    if (!box) X.linear() = X.linear() * Q.transpose();
     poses.push_back(X);
   }
   std::size_t i = 0;
@@ -255,7 +259,7 @@ void BM_SweepFinger(benchmark::State& state) {
   }
   state.counters["hit_fraction"] = static_cast<double>(hits) / static_cast<double>(state.iterations());
   setLabel(state, object);
-  state.SetLabel(state.range(1) == 0 ? "box, exact" : "convex, conservative advancement");
+  state.SetLabel(box ? "box, separating axes" : "convex, GJK ray cast");
 }
 BENCHMARK(BM_SweepFinger)->ArgsProduct({{0, 1, 2}, {0, 1}})->Unit(benchmark::kMicrosecond);
 

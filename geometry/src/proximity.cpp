@@ -1,7 +1,8 @@
 // Proximity queries. The object's triangles live in the library's own AABB tree (triangle_bvh):
-// rays, box sweeps, and collide/distance/penetration of primitive and convex shapes, whose
-// per-triangle tests are FCL 0.7's narrow phase (libccd for intersection, FCL's GJK for
-// distance), the same calls FCL's own BVH traversal makes. FCL's BVHs of the object are built
+// rays, box and convex sweeps, and collide/distance/penetration of primitive and convex shapes,
+// whose per-triangle tests are FCL 0.7's narrow phase (libccd for intersection, FCL's GJK for
+// distance), the same calls FCL's own BVH traversal makes, except closed forms for boxes
+// (box_sweep) and round shapes, and the library's GJK for convex shapes (convex_sweep). FCL's BVHs of the object are built
 // only for mesh-shaped hand links (mesh-mesh) or when ProximityOptions::object_tree asks for the
 // FCL reference. The only file that includes FCL.
 #include "graspsynth/geometry/proximity.hpp"
@@ -106,9 +107,11 @@ struct Shape::Impl {
   // for distanceLowerBound.
   Eigen::Vector3d capsule_a = Eigen::Vector3d::Zero(), capsule_b = Eigen::Vector3d::Zero();
   double capsule_radius = 0.0;
-  // Convex: the axis-aligned box of the vertices and the face planes n . x <= b (unit outward
-  // n, one per hull triangle), shape frame, for the sweep.
+  // Convex: an enclosing box of the vertices (centre, half extents, axes as the columns of
+  // box_axes; the smaller of the shape-frame one and the one along the principal axes) and the
+  // face planes n . x <= b (unit outward n, one per hull triangle), shape frame, for the sweep.
   Eigen::Vector3d box_centre = Eigen::Vector3d::Zero(), box_half = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d box_axes = Eigen::Matrix3d::Identity();
   Eigen::Matrix3Xd face_normals;
   Eigen::VectorXd face_offsets;
 
@@ -208,10 +211,18 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
   impl->bounding_radius = hull.vertices.colwise().norm().maxCoeff();
   impl->triangle_mesh = hull;
   impl->fitCapsule();
-  const Eigen::Vector3d lo = hull.vertices.rowwise().minCoeff(), hi = hull.vertices.rowwise().maxCoeff();
-  impl->box_centre = 0.5 * (lo + hi);
-  impl->box_half = 0.5 * (hi - lo);
-  const Eigen::Vector3d inside = hull.vertices.rowwise().mean();
+  const Eigen::Vector3d mean = hull.vertices.rowwise().mean();
+  const Eigen::Matrix3Xd centred = hull.vertices.colwise() - mean;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(centred * centred.transpose());
+  for (const Eigen::Matrix3d& axes : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), principal.eigenvectors()}) {
+    const Eigen::Matrix3Xd local = axes.transpose() * hull.vertices;
+    const Eigen::Vector3d lo = local.rowwise().minCoeff(), hi = local.rowwise().maxCoeff();
+    if (impl->box_half.prod() > 0 && (hi - lo).prod() >= 8 * impl->box_half.prod()) continue;
+    impl->box_axes = axes;
+    impl->box_centre = axes * (0.5 * (lo + hi));
+    impl->box_half = 0.5 * (hi - lo);
+  }
+  const Eigen::Vector3d& inside = mean;
   impl->face_normals.resize(3, hull.triangles.cols());
   impl->face_offsets.resize(hull.triangles.cols());
   for (Eigen::Index t = 0; t < hull.triangles.cols(); ++t) {
@@ -784,16 +795,19 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     const Eigen::Matrix3d Rt = R.transpose();
     const Eigen::Vector3d c = X_object_shape.translation();
     const Eigen::Vector3d u_shape = Rt * u;
+    // The box swept first: the shape itself, or the convex shape's enclosing one.
     const Eigen::Vector3d& h = box ? si.half_extents : si.box_half;
-    const Eigen::Vector3d centre = box ? Eigen::Vector3d::Zero() : si.box_centre;
+    const Eigen::Matrix3d Rb = box ? R : Eigen::Matrix3d(R * si.box_axes);
+    const Eigen::Matrix3d Rbt = Rb.transpose();
+    const Eigen::Vector3d cb = box ? c : Eigen::Vector3d(c + R * si.box_centre);
+    const Eigen::Vector3d u_box = Rbt * u;
     const auto hit = impl_->rays.firstSwept(
-        c + R * centre, u, R.cwiseAbs() * h, max_distance,
+        cb, u, Rb.cwiseAbs() * h, max_distance,
         [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
             double best, double& t) {
-          const Eigen::Vector3d a = Rt * (v0 - c), b1 = Rt * e1, b2 = Rt * e2;
-          if (!internal::sweepBoxTriangle(h, u_shape, a - centre, b1, b2, best, t)) return false;
-          return box || internal::sweepConvexTriangle(si.triangle_mesh.vertices, u_shape, a, b1, b2, t,
-                                                      best, kConvexSweepTolerance, t);
+          if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t)) return false;
+          return box || internal::sweepConvexTriangle(si.triangle_mesh.vertices, u_shape, Rt * (v0 - c), Rt * e1,
+                                                      Rt * e2, t, best, kConvexSweepTolerance, t);
         });
     if (!hit) return std::nullopt;
     SweepHit out;
