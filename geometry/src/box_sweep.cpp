@@ -46,25 +46,39 @@ bool polytopeTrianglePatch(const Eigen::Ref<const Eigen::Matrix3Xd>& normals,
                            const Eigen::Vector3d& centre, const Eigen::Vector3d& v0,
                            const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double margin,
                            Eigen::Vector3d& point) {
-  // Sutherland-Hodgman: a triangle clipped by P planes has at most 3 + P vertices.
+  // Sutherland-Hodgman: a triangle clipped by P planes has at most 3 + P vertices (on the
+  // stack for a box's 6 planes and small hulls).
   const Eigen::Index planes = normals.cols();
-  thread_local std::vector<Eigen::Vector3d> poly, next;
-  poly.assign({Eigen::Vector3d(v0 - centre), Eigen::Vector3d(v0 + e1 - centre), Eigen::Vector3d(v0 + e2 - centre)});
-  for (Eigen::Index k = 0; k < planes && !poly.empty(); ++k) {
-    const Eigen::Vector3d n = normals.col(k);
-    const double limit = offsets[k] + margin;
-    next.clear();
-    const std::size_t count = poly.size();
-    for (std::size_t i = 0; i < count; ++i) {
-      const Eigen::Vector3d& a = poly[i];
-      const Eigen::Vector3d& b = poly[(i + 1) % count];
-      const double da = n.dot(a) - limit, db = n.dot(b) - limit;
-      if (da <= 0) next.push_back(a);
-      if ((da < 0 && db > 0) || (da > 0 && db < 0)) next.push_back(a + (da / (da - db)) * (b - a));
-    }
-    poly.swap(next);
+  const std::size_t capacity = static_cast<std::size_t>(3 + planes);
+  constexpr std::size_t kOnStack = 64;
+  Eigen::Vector3d stack_a[kOnStack], stack_b[kOnStack];
+  thread_local std::vector<Eigen::Vector3d> heap_a, heap_b;
+  Eigen::Vector3d* poly = stack_a;
+  Eigen::Vector3d* next = stack_b;
+  if (capacity > kOnStack) {
+    heap_a.resize(capacity);
+    heap_b.resize(capacity);
+    poly = heap_a.data();
+    next = heap_b.data();
   }
-  const std::size_t n = poly.size();
+  std::size_t n = 3;
+  poly[0] = v0 - centre;
+  poly[1] = v0 + e1 - centre;
+  poly[2] = v0 + e2 - centre;
+  for (Eigen::Index k = 0; k < planes && n > 0; ++k) {
+    const Eigen::Vector3d normal = normals.col(k);
+    const double limit = offsets[k] + margin;
+    std::size_t m = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d& a = poly[i];
+      const Eigen::Vector3d& b = poly[(i + 1) % n];
+      const double da = normal.dot(a) - limit, db = normal.dot(b) - limit;
+      if (da <= 0) next[m++] = a;
+      if ((da < 0 && db > 0) || (da > 0 && db < 0)) next[m++] = a + (da / (da - db)) * (b - a);
+    }
+    std::swap(poly, next);
+    n = m;
+  }
   if (n == 0) return false;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
   double area = 0.0;
