@@ -960,3 +960,25 @@ TEST(Proximity, ConvexDistanceMatchesMeshDistance) {
   }
   EXPECT_GT(separated, 200);  // measured: 294 of 400
 }
+
+// The flat face a point of a box or convex shape lies on: its outward normal inside a face (a
+// hull's coplanar triangles are one face), zero on an edge or corner, off the surface, and for
+// round shapes.
+TEST(Proximity, FaceNormalAt) {
+  const g::Shape box = g::Shape::box({0.2, 0.4, 0.6});
+  Eigen::Matrix3Xd corners(3, 8);
+  for (int k = 0; k < 8; ++k)
+    corners.col(k) = Eigen::Vector3d(k & 1 ? 0.1 : -0.1, k & 2 ? 0.2 : -0.2, k & 4 ? 0.3 : -0.3);
+  const g::Shape hull = g::Shape::convex(corners);
+  for (const g::Shape* s : {&box, &hull}) {
+    EXPECT_TRUE(s->faceNormalAt({0.1, 0.05, -0.1}, 1e-6).isApprox(Eigen::Vector3d::UnitX(), 1e-12)) << s->typeName();
+    EXPECT_TRUE(s->faceNormalAt({0.03, -0.2 + 5e-7, 0.29}, 1e-6).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
+    // Across the diagonal of the face's two triangles: still the face.
+    EXPECT_TRUE(s->faceNormalAt({-0.05, 0.1, 0.3}, 1e-6).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
+    EXPECT_TRUE(s->faceNormalAt({0.1, 0.2, 0.0}, 1e-6).isZero());       // an edge
+    EXPECT_TRUE(s->faceNormalAt({0.1, -0.2, 0.3}, 1e-6).isZero());      // a corner
+    EXPECT_TRUE(s->faceNormalAt({0.0, 0.0, 0.0}, 1e-6).isZero());       // inside
+    EXPECT_TRUE(s->faceNormalAt({0.1 + 1e-5, 0.0, 0.0}, 1e-6).isZero());  // off the surface
+  }
+  EXPECT_TRUE(g::Shape::sphere(0.1).faceNormalAt({0.1, 0, 0}, 1e-6).isZero());
+}

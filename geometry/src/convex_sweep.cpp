@@ -18,8 +18,8 @@ struct SupportPoint {
 
 // Closest point to the origin of conv(q[0..n-1]) (Ericson, Real-Time Collision Detection, 5.1.2,
 // 5.1.5, 5.1.6 with the origin as the query point). Writes the barycentric weights of the points
-// (zero for those the closest point does not need) and returns the closest point. Degenerate simplices (coincident,
-// collinear, coplanar points) fall to their lower-dimensional faces.
+// (zero for those the closest point does not need) and returns the closest point. Degenerate
+// simplices (coincident, collinear, coplanar points) fall to their lower-dimensional faces.
 Eigen::Vector3d closestOnSegment(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double w[2]) {
   const Eigen::Vector3d ab = b - a;
   const double len2 = ab.squaredNorm();
@@ -132,12 +132,14 @@ struct MinkowskiSupport {
       const double x = d.dot(vertices.col(j));
       if (x < best_h) best_h = x, ih = j;
     }
-    return SupportPoint{tri[ia] - vertices.col(ih), static_cast<std::int64_t>(ia) * vertices.cols() + ih};
+    return SupportPoint{tri[ia] - vertices.col(ih),
+                        static_cast<std::int64_t>(ia) * vertices.cols() + ih};
   }
 };
 
 // v = the point of conv(x - p_i) nearest the origin; writes the weights, returns v.
-Eigen::Vector3d closestOnSimplex(const Eigen::Vector3d& x, const SupportPoint* simplex, int n, double w[4]) {
+Eigen::Vector3d closestOnSimplex(const Eigen::Vector3d& x, const SupportPoint* simplex, int n,
+                                 double w[4]) {
   Eigen::Vector3d q[4];
   for (int i = 0; i < n; ++i) q[i] = x - simplex[i].p;
   w[0] = w[1] = w[2] = w[3] = 0;
@@ -222,7 +224,7 @@ double convexTriangleDistance(const Eigen::Matrix3Xd& vertices, const Eigen::Vec
   double last_v2 = std::numeric_limits<double>::infinity();
   for (int it = 0; it < 64; ++it) {
     const double v2 = v.squaredNorm();
-    if (v2 == 0.0) return 0.0;  // the origin in M: they intersect
+    if (v2 == 0.0) break;  // the origin in M: they intersect
     const SupportPoint p = support(v);
     // |v| is an upper bound of the distance, v . (x - p) / |v| a lower one.
     const double vw = v.dot(x - p.p);
@@ -232,9 +234,10 @@ double convexTriangleDistance(const Eigen::Matrix3Xd& vertices, const Eigen::Vec
     last_v2 = v2;
     simplex[n++] = p;
     v = closestOnSimplex(x, simplex, n, w);
-    if (n == 4 && v.isZero(0.0)) return 0.0;
+    if (n == 4 && v.isZero(0.0)) break;  // they intersect
     n = reduce(simplex, n, w);
   }
+  // The nearest points (for intersecting ones, some point of each).
   on_polytope.setZero();
   on_triangle.setZero();
   const Eigen::Index nv = vertices.cols();

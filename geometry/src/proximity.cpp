@@ -2,7 +2,8 @@
 // rays, box and convex sweeps, and collide/distance/penetration of primitive and convex shapes,
 // whose per-triangle tests are FCL 0.7's narrow phase (libccd for intersection, FCL's GJK for
 // distance), the same calls FCL's own BVH traversal makes, except closed forms for boxes
-// (box_sweep) and round shapes, and the library's GJK for convex shapes (convex_sweep). FCL's BVHs of the object are built
+// (box_sweep) and round shapes, and the library's GJK for convex shapes (convex_sweep). FCL's
+// BVHs of the object are built
 // only for mesh-shaped hand links (mesh-mesh) or when ProximityOptions::object_tree asks for the
 // FCL reference. The only file that includes FCL.
 #include "graspsynth/geometry/proximity.hpp"
@@ -214,7 +215,8 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
   const Eigen::Vector3d mean = hull.vertices.rowwise().mean();
   const Eigen::Matrix3Xd centred = hull.vertices.colwise() - mean;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(centred * centred.transpose());
-  for (const Eigen::Matrix3d& axes : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), principal.eigenvectors()}) {
+  for (const Eigen::Matrix3d& axes :
+       {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), principal.eigenvectors()}) {
     const Eigen::Matrix3Xd local = axes.transpose() * hull.vertices;
     const Eigen::Vector3d lo = local.rowwise().minCoeff(), hi = local.rowwise().maxCoeff();
     if (impl->box_half.prod() > 0 && (hi - lo).prod() >= 8 * impl->box_half.prod()) continue;
@@ -227,7 +229,9 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
   impl->face_offsets.resize(hull.triangles.cols());
   for (Eigen::Index t = 0; t < hull.triangles.cols(); ++t) {
     const Eigen::Vector3d a = hull.vertices.col(hull.triangles(0, t));
-    Eigen::Vector3d n = (hull.vertices.col(hull.triangles(1, t)) - a).cross(hull.vertices.col(hull.triangles(2, t)) - a).normalized();
+    Eigen::Vector3d n = (hull.vertices.col(hull.triangles(1, t)) - a)
+                            .cross(hull.vertices.col(hull.triangles(2, t)) - a)
+                            .normalized();
     if (n.dot(inside - a) > 0) n = -n;
     impl->face_normals.col(t) = n;
     impl->face_offsets[t] = n.dot(a);
@@ -269,6 +273,28 @@ double Shape::radius() const { return impl_->radius; }
 double Shape::length() const { return 2.0 * impl_->half_length; }
 const TriangleMesh* Shape::triangleMesh() const {
   return impl_->type == Type::Convex || impl_->type == Type::Mesh ? &impl_->triangle_mesh : nullptr;
+}
+
+Eigen::Vector3d Shape::faceNormalAt(const Eigen::Vector3d& p, double tolerance) const {
+  const Impl& si = *impl_;
+  if (si.type == Type::Box) {
+    const Eigen::Vector3d& h = si.half_extents;
+    int on = -1, faces = 0;
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(std::abs(p[i]) - h[i]) <= tolerance) on = i, ++faces;
+    if (faces != 1) return Eigen::Vector3d::Zero();
+    for (int j = 0; j < 3; ++j)
+      if (j != on && !(std::abs(p[j]) < h[j] - tolerance)) return Eigen::Vector3d::Zero();
+    return (p[on] > 0 ? 1.0 : -1.0) * Eigen::Vector3d::Unit(on);
+  }
+  if (si.type != Type::Convex) return Eigen::Vector3d::Zero();
+  Eigen::Vector3d on = Eigen::Vector3d::Zero();
+  for (Eigen::Index t = 0; t < si.face_normals.cols(); ++t) {
+    if (std::abs(si.face_normals.col(t).dot(p) - si.face_offsets[t]) > tolerance) continue;
+    if (on.isZero()) on = si.face_normals.col(t);
+    else if ((si.face_normals.col(t) - on).norm() > 1e-9) return Eigen::Vector3d::Zero();
+  }
+  return on;
 }
 
 double support(const Shape& shape, const Eigen::Isometry3d& X, const Eigen::Vector3d& d) {
@@ -486,8 +512,9 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
         if (si.type == Shape::Type::Convex) {
           // The GJK of the convex sweep, held at the start (libccd's is several times slower).
           const Eigen::Matrix3d Rt = X_object_shape.linear().transpose();
-          hit = internal::convexTouchesTriangle(si.triangle_mesh.vertices, Rt * (v0 - X_object_shape.translation()),
-                                                Rt * e1, Rt * e2, kConvexSweepTolerance);
+          hit = internal::convexTouchesTriangle(si.triangle_mesh.vertices,
+                                                Rt * (v0 - X_object_shape.translation()), Rt * e1,
+                                                Rt * e2, kConvexSweepTolerance);
           return hit;
         }
         hit = withFclShape(si, [&](const auto& fs) {
@@ -628,8 +655,8 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
     if (si.type == Shape::Type::Convex) {
       // The GJK of the convex sweep, in the shape's frame (its nearest point stays there, as
       // FCL's does).
-      d = internal::convexTriangleDistance(si.triangle_mesh.vertices, Rt * (v0 - c), Rt * e1, Rt * e2,
-                                           on_shape, on_triangle);
+      d = internal::convexTriangleDistance(si.triangle_mesh.vertices, Rt * (v0 - c), Rt * e1,
+                                           Rt * e2, on_shape, on_triangle);
       on_triangle = c + R * on_triangle;
     } else if (!round || !exact(v0, e1, e2, lower, d, on_shape, on_triangle)) {
       if (std::max(0.0, lower) + tol > best) return;
@@ -805,9 +832,11 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
         cb, u, Rb.cwiseAbs() * h, max_distance,
         [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
             double best, double& t) {
-          if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t)) return false;
-          return box || internal::sweepConvexTriangle(si.triangle_mesh.vertices, u_shape, Rt * (v0 - c), Rt * e1,
-                                                      Rt * e2, t, best, kConvexSweepTolerance, t);
+          if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t))
+            return false;
+          return box || internal::sweepConvexTriangle(si.triangle_mesh.vertices, u_shape,
+                                                      Rt * (v0 - c), Rt * e1, Rt * e2, t, best,
+                                                      kConvexSweepTolerance, t);
         });
     if (!hit) return std::nullopt;
     SweepHit out;
@@ -815,16 +844,18 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     out.triangle = hit->second;
     out.n_object = normals.col(hit->second);
     const TriangleMesh& m = impl_->mesh;
-    const Eigen::Vector3d a = Rt * (m.vertices.col(m.triangles(0, hit->second)) - c);
-    const Eigen::Vector3d e1 = Rt * (m.vertices.col(m.triangles(1, hit->second)) - m.vertices.col(m.triangles(0, hit->second)));
-    const Eigen::Vector3d e2 = Rt * (m.vertices.col(m.triangles(2, hit->second)) - m.vertices.col(m.triangles(0, hit->second)));
+    const Eigen::Vector3d v0 = m.vertices.col(m.triangles(0, hit->second));
+    const Eigen::Vector3d a = Rt * (v0 - c);
+    const Eigen::Vector3d e1 = Rt * (m.vertices.col(m.triangles(1, hit->second)) - v0);
+    const Eigen::Vector3d e2 = Rt * (m.vertices.col(m.triangles(2, hit->second)) - v0);
     const Eigen::Vector3d at = out.distance * u_shape;
     // The centre of the patch of the first triangle within 1 um of the shape at the contact (a
     // flat pad on a flat face touches a whole patch; never empty in exact arithmetic; the
     // nearest vertex otherwise).
     Eigen::Vector3d p_shape;
     if (!(box ? internal::boxTrianglePatch(h, at, a, e1, e2, 1e-6, p_shape)
-              : internal::polytopeTrianglePatch(si.face_normals, si.face_offsets, at, a, e1, e2, 1e-6, p_shape))) {
+              : internal::polytopeTrianglePatch(si.face_normals, si.face_offsets, at, a, e1, e2,
+                                                1e-6, p_shape))) {
       p_shape = a;
       for (const Eigen::Vector3d& v : {Eigen::Vector3d(a + e1), Eigen::Vector3d(a + e2)})
         if ((v - at).norm() < (p_shape - at).norm()) p_shape = v;

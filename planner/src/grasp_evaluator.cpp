@@ -652,38 +652,12 @@ Eigen::Vector3d GraspEvaluator::contactNormal(int triangle, const Eigen::Vector3
   const geometry::Shape::Type type = shape.type();
   if (type != geometry::Shape::Type::Box && type != geometry::Shape::Type::Convex) return -u;
   // Flat-faced fingers: minus the normal of the finger's face that p is on as it touched (the
-  // finger then backed off by `gap` along -dir), when that is one face (or coplanar triangles
-  // of a hull); on an edge or corner of the finger too, the mean of the object's faces there.
+  // finger then backed off by `gap` along -dir); on an edge or corner of the finger too, the
+  // mean of the object's faces there.
   const Eigen::Vector3d local = X_object_shape.inverse() * (p - std::max(gap, 0.0) * u);
   constexpr double kOnFace = 1e-6;
-  if (type == geometry::Shape::Type::Box) {
-    const Eigen::Vector3d h = 0.5 * shape.boxSize();
-    int on = -1, faces = 0;
-    for (int i = 0; i < 3; ++i)
-      if (std::abs(std::abs(local[i]) - h[i]) <= kOnFace) {
-        on = i;
-        ++faces;
-      }
-    if (faces == 1) {
-      bool inside = true;
-      for (int j = 0; j < 3; ++j)
-        if (j != on) inside = inside && std::abs(local[j]) < h[j] - kOnFace;
-      if (inside) return -(local[on] > 0 ? 1.0 : -1.0) * X_object_shape.linear().col(on);
-    }
-  } else if (const geometry::TriangleMesh* hull = shape.triangleMesh()) {
-    const Eigen::Vector3d inside = hull->vertices.rowwise().mean();
-    Eigen::Vector3d on = Eigen::Vector3d::Zero();
-    bool one = true;
-    for (Eigen::Index t = 0; t < hull->triangles.cols() && one; ++t) {
-      const Eigen::Vector3d a = hull->vertices.col(hull->triangles(0, t));
-      Eigen::Vector3d n = (hull->vertices.col(hull->triangles(1, t)) - a).cross(hull->vertices.col(hull->triangles(2, t)) - a).normalized();
-      if (n.dot(inside - a) > 0) n = -n;
-      if (std::abs(n.dot(local - a)) > kOnFace) continue;
-      if (on.isZero()) on = n;
-      else one = (n - on).norm() <= 1e-9;
-    }
-    if (one && !on.isZero()) return -(X_object_shape.linear() * on);
-  }
+  const Eigen::Vector3d on = shape.faceNormalAt(local, kOnFace);
+  if (!on.isZero()) return -(X_object_shape.linear() * on);
   const Eigen::Vector3d mean = object_.meanNormalNear(p, edge_tolerance);
   return mean.squaredNorm() > 0 ? mean : face;
 }

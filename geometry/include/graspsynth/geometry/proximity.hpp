@@ -52,6 +52,10 @@ class Shape {
   double length() const;
   /// Convex: its hull as a closed mesh; mesh: the mesh itself; nullptr for primitives.
   const TriangleMesh* triangleMesh() const;
+  /// Box and convex shapes: the outward unit normal of the one flat face that the point p
+  /// (shape frame) lies on within `tolerance` (a hull's coplanar triangles count as one face);
+  /// zero on an edge or corner, off the surface, and for other shapes.
+  Eigen::Vector3d faceNormalAt(const Eigen::Vector3d& p, double tolerance) const;
 
   struct Impl;
   const Impl& impl() const { return *impl_; }
