@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <random>
@@ -478,6 +479,14 @@ TEST(Proximity, SweepClosedForm) {
   }
 }
 
+// `count` seeded area-uniform samples of the mesh's surface (points and outward normals).
+g::SurfaceSamples surfaceSamples(const g::TriangleMesh& mesh, int count, std::uint64_t seed) {
+  g::SamplingOptions so;
+  so.count = count;
+  so.seed = seed;
+  return g::sampleSurface(mesh, so);
+}
+
 // The convex hull of `count` points of a Gaussian cloud with per-axis deviations sigma (a pad, a
 // wedge, a sliver), drawn in order.
 g::Shape randomHull(std::mt19937_64& rng, const Eigen::Vector3d& sigma, int count) {
@@ -524,10 +533,7 @@ std::optional<g::SweepHit> checkedSweep(const g::ObjectProximity& object, const 
 TEST(Proximity, SweepMatchesCollisionChecks) {
   const g::TriangleMesh mug = g::makeMug();
   const g::ObjectProximity object(mug);
-  g::SamplingOptions so;
-  so.count = 1000;
-  so.seed = 5;
-  const g::SurfaceSamples samples = g::sampleSurface(mug, so);
+  const g::SurfaceSamples samples = surfaceSamples(mug, 1000, 5);
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -586,10 +592,7 @@ TEST(Proximity, SweepMatchesCollisionChecks) {
 TEST(Proximity, ConvexSweepMatchesCollisionChecks) {
   const g::TriangleMesh mug = g::makeMug();
   const g::ObjectProximity object(mug);
-  g::SamplingOptions so;
-  so.count = 500;
-  so.seed = 9;
-  const g::SurfaceSamples samples = g::sampleSurface(mug, so);
+  const g::SurfaceSamples samples = surfaceSamples(mug, 500, 9);
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -896,18 +899,14 @@ TEST(Proximity, BadInput) {
 }
 
 // Collision of convex shapes (the convex sweep's GJK held at the start) against FCL's mesh-mesh
-// collision of the same hull as a mesh, at random poses across the bundled mug's surface (half
-// within 4 cm in front of it to 2 cm behind), and of a hull barely clear of or into a face.
+// collision of the same hull as a mesh, at random poses across the bundled mug's surface (from
+// 2 cm behind it to 4 cm in front), and of a hull barely clear of or into a face.
 TEST(Proximity, ConvexCollidesMatchesMeshCollision) {
   const g::TriangleMesh mug = g::makeMug();
   const g::ObjectProximity object(mug);
-  g::SamplingOptions so;
-  so.count = 1500;
-  so.seed = 4;
-  const g::SurfaceSamples samples = g::sampleSurface(mug, so);
+  const g::SurfaceSamples samples = surfaceSamples(mug, 1500, 4);
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::normal_distribution<double> n01(0.0, 1.0);
   int colliding = 0;
   for (int i = 0; i < samples.points.cols(); ++i) {
     const g::Shape hull = randomHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), 16);
@@ -935,13 +934,9 @@ TEST(Proximity, ConvexCollidesMatchesMeshCollision) {
 TEST(Proximity, ConvexDistanceMatchesMeshDistance) {
   const g::TriangleMesh mug = g::makeMug();
   const g::ObjectProximity object(mug);
-  g::SamplingOptions so;
-  so.count = 400;
-  so.seed = 6;
-  const g::SurfaceSamples samples = g::sampleSurface(mug, so);
+  const g::SurfaceSamples samples = surfaceSamples(mug, 400, 6);
   std::mt19937_64 rng(10);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  std::normal_distribution<double> n01(0.0, 1.0);
   int separated = 0;
   for (int i = 0; i < samples.points.cols(); ++i) {
     const g::Shape hull = randomHull(rng, Eigen::Vector3d(0.005, 0.002, 0.01), 16);

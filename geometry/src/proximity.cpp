@@ -504,6 +504,8 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
   }
   const PlacedShape placed(si, X_object_shape);
   const fcl::detail::GJKSolver_libccd<double> solver;
+  const Eigen::Matrix3d Rt = X_object_shape.linear().transpose();
+  const Eigen::Vector3d c = X_object_shape.translation();
   bool hit = false;
   impl_->rays.overlapping(
       [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return placed.boxGap(lo, hi) <= 0; },
@@ -511,9 +513,7 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
         if (placed.triangleGap(v0, e1, e2) > 0) return false;
         if (si.type == Shape::Type::Convex) {
           // The GJK of the convex sweep, held at the start (libccd's is several times slower).
-          const Eigen::Matrix3d Rt = X_object_shape.linear().transpose();
-          hit = internal::convexTouchesTriangle(si.triangle_mesh.vertices,
-                                                Rt * (v0 - X_object_shape.translation()), Rt * e1,
+          hit = internal::convexTouchesTriangle(si.triangle_mesh.vertices, Rt * (v0 - c), Rt * e1,
                                                 Rt * e2, kConvexSweepTolerance);
           return hit;
         }
