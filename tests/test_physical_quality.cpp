@@ -280,3 +280,37 @@ TEST(PhysicalCrossCheck, PlanarGrasps) {
     EXPECT_NEAR(torqueResistanceFast(phys), torqueResistanceQhull(phys, 200000), 1e-6) << i;
   }
 }
+
+// The fast path of 6-D sets (the slice's epsilon over its LP support) against the 6-D inner
+// polytope it replaced, on grasps too large for the Qhull enumeration: 3-6 contacts, hard and
+// soft, 8 cone edges, random force limits, torque references and scales. Both are exact, so they
+// agree to the facet tolerance; about half of the grasps are force-closure.
+TEST(PhysicalCrossCheck, SliceMethodAgainstInnerPolytope) {
+  std::mt19937_64 rng(304);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int fc = 0, cases = caseCount(1500);
+  for (int i = 0; i < cases; ++i) {
+    const int m = 3 + i % 4;
+    auto cs = i % 2 ? randomSphereGrasp(rng, m) : randomGeneralGrasp(rng, m);
+    for (auto& c : cs) {
+      c.max_normal_force = 1 + 40 * u01(rng);
+      if (i % 3 != 0) c.model = ContactModel::Soft, c.torsional_friction = 0.2 * u01(rng);
+    }
+    WrenchOptions o;
+    o.cone_edges = 8;
+    o.torque_reference = 0.2 * randomUnit(rng);
+    if (i % 5 == 0) o.torque_scale = 0.1;
+    const WrenchSet phys = physicalWrenches(primitiveWrenches(cs, o));
+    const std::string what = "case " + std::to_string(i) + " (" + std::to_string(m) + " contacts)";
+    for (const bool force : {true, false}) {
+      const double fast = force ? gravityResistanceFast(phys) : torqueResistanceFast(phys);
+      const double ref = detail::physicalGaugeInnerPolytope(phys, force);
+      const Eigen::Index r0 = force ? 0 : 3;
+      const double scale = phys.wrenches.middleRows(r0, 3).colwise().norm().maxCoeff();
+      EXPECT_NEAR(fast, ref, 1e-9 * std::max(ref, 1e-3 * scale)) << what << (force ? " gravity" : " torque");
+    }
+    fc += gravityResistanceFast(phys) > 0;
+  }
+  EXPECT_GE(fc, cases / 4) << "too few force-closure grasps exercised";
+  EXPECT_LE(fc, cases - cases / 10) << "too few grasps that are not force-closure";
+}

@@ -714,6 +714,167 @@ double linfGauge(const WrenchSet& set, const Vec<D>& mask) {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// The slice method for the physical gauges of a 6-D set. The gauge is the inradius of the 3-D
+// slice S = {x_R : x in K, x_Z = 0} (R the force rows and Z the torque rows for gravity, the
+// other way round for torque). S's support h_S(d) = max d . x_R over x in K with x_Z = 0 is a
+// small linear program in the contacts' coefficients: K = sum_i conv({0} U W_i) is
+// {W lambda : lambda >= 0, sum_{j in contact i} lambda_j <= 1}. Its feasible region is the same
+// for every direction, so one simplex tableau serves all the queries of a gauge, each starting
+// from the previous optimum (a few pivots). The inradius is then the epsilon of S, found by the
+// 3-D inner polytope (few facets) instead of the 6-D one (thousands). Exactness as in the file
+// header: each support is an LP optimum, and the answer is a facet of P whose plane supports S.
+// ---------------------------------------------------------------------------------------------
+
+// The LP's support oracle over S. Rows: the 3 zero-row equalities (each scaled to unit largest
+// entry), one capacity row per contact; then the reduced-cost row. Columns: the lambdas, the
+// capacity slacks, 3 artificials (basic at 0 in the equality rows until a pivot takes them out;
+// never re-entered), the right-hand side.
+class SliceLP {
+ public:
+  void init(const Eigen::Matrix<double, 6, Eigen::Dynamic>& W, const std::vector<int>& begin, bool force) {
+    N_ = static_cast<int>(W.cols());
+    m_ = static_cast<int>(begin.size()) - 1;
+    rows_ = 3 + m_;
+    cols_ = N_ + m_ + 3;
+    WR_ = W.middleRows(force ? 0 : 3, 3);
+    T_.setZero(rows_ + 1, cols_ + 1);
+    for (int k = 0; k < 3; ++k) {
+      const auto z = W.row((force ? 3 : 0) + k);
+      const double s = z.cwiseAbs().maxCoeff();
+      if (s > 0) T_.row(k).head(N_) = z / s;
+      T_(k, N_ + m_ + k) = 1.0;
+    }
+    for (int i = 0; i < m_; ++i) {
+      for (int j = begin[i]; j < begin[i + 1]; ++j) T_(3 + i, j) = 1.0;
+      T_(3 + i, N_ + i) = 1.0;
+      T_(3 + i, cols_) = 1.0;
+    }
+    basis_.resize(rows_);
+    for (int k = 0; k < 3; ++k) basis_[k] = N_ + m_ + k;
+    for (int i = 0; i < m_; ++i) basis_[3 + i] = N_ + i;
+    c_.setZero(cols_ + 1);
+    // A generous cap on pivots per query (Bland's rule after a run of degenerate pivots makes
+    // cycling impossible; the cap guards against numerical trouble).
+    max_pivots_ = 50 + 4 * (rows_ + cols_);
+  }
+
+  // h_S(d), the maximiser and a key of the optimal basis (order-independent).
+  SupportPoint<3> operator()(const Vec<3>& d) {
+    c_.head(N_).noalias() = (d.transpose() * WR_).transpose();
+    const double ctol = 1e-13 * c_.head(N_).cwiseAbs().maxCoeff();
+    auto rc = T_.row(rows_);
+    rc = c_.transpose();
+    for (int r = 0; r < rows_; ++r)
+      if (const double cb = c_[basis_[r]]; cb != 0) rc -= cb * T_.row(r);
+    const int enterable = N_ + m_;
+    int degenerate = 0;
+    for (int iter = 0;; ++iter) {
+      if (iter > max_pivots_) throw Inconsistent{};
+      // Entering: the largest reduced cost (Dantzig), or the first positive one (Bland).
+      const bool bland = degenerate > 8;
+      int enter = -1;
+      double best = ctol;
+      for (int j = 0; j < enterable; ++j) {
+        if (T_(rows_, j) > best) {
+          enter = j;
+          best = T_(rows_, j);
+          if (bland) break;
+        }
+      }
+      if (enter < 0) break;
+      // Leaving: an artificial the column touches (at 0, a step of 0), else the ratio test,
+      // ties to the smallest basic index.
+      int leave = -1;
+      double ratio = 0;
+      for (int r = 0; r < rows_; ++r) {
+        const double a = T_(r, enter);
+        if (basis_[r] >= enterable) {
+          if (std::abs(a) > kPivotTol && (leave < 0 || ratio > 0)) leave = r, ratio = 0;
+          continue;
+        }
+        if (!(a > kPivotTol)) continue;
+        const double t = std::max(0.0, T_(r, cols_)) / a;
+        if (leave < 0 || t < ratio - kTieTol || (t <= ratio + kTieTol && basis_[r] < basis_[leave] &&
+                                                 basis_[leave] < enterable))
+          leave = r, ratio = t;
+      }
+      if (leave < 0) throw Inconsistent{};  // unbounded, impossible for a bounded S
+      degenerate = ratio <= kTieTol ? degenerate + 1 : 0;
+      pivot(leave, enter);
+    }
+    SupportPoint<3> s{0.0, Vec<3>::Zero(), 0};
+    for (int r = 0; r < rows_; ++r) {
+      const int j = basis_[r];
+      if (j < N_) s.point += std::max(0.0, T_(r, cols_)) * WR_.col(j);
+      std::uint64_t z = static_cast<std::uint64_t>(j + 1) * 0x9E3779B97F4A7C15ull;  // splitmix64
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      s.key += z ^ (z >> 31);
+    }
+    s.h = d.dot(s.point);
+    return s;
+  }
+
+ private:
+  static constexpr double kPivotTol = 1e-9;  // rows have entries of order 1
+  static constexpr double kTieTol = 1e-15;
+
+  void pivot(int r, int j) {
+    T_.row(r) *= 1.0 / T_(r, j);
+    for (int k = 0; k <= rows_; ++k)
+      if (const double f = T_(k, j); k != r && f != 0) T_.row(k) -= f * T_.row(r);
+    basis_[r] = j;
+  }
+
+  int N_ = 0, m_ = 0, rows_ = 0, cols_ = 0, max_pivots_ = 0;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> WR_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> T_;  // row operations
+  Eigen::VectorXd c_;
+  std::vector<int> basis_;
+};
+
+// The inradius of the slice (0 when the slice has no interior around the origin). The
+// candidates for the first simplex are the supports along the 6 axis directions, then along the
+// normals of their affine hull while it is flat (a thin slice can put them all on one plane).
+double sliceGauge(const WrenchSet& set, bool force) {
+  thread_local SliceLP lp;
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> W = set.wrenches;
+  lp.init(W, set.contact_begin, force);
+  const double scale = wrenchScale(W.middleRows(force ? 0 : 3, 3));
+  Eigen::Matrix<double, 3, 10> C;
+  std::vector<std::uint64_t> keys(10);
+  int n = 0;
+  auto add = [&](const Vec<3>& d) {
+    const SupportPoint<3> s = lp(d);
+    C.col(n) = s.point;
+    keys[n++] = s.key;
+  };
+  for (int i = 0; i < 6; ++i) add((i % 2 ? -1.0 : 1.0) * Vec<3>::Unit(i / 2));
+  for (int round = 0; round < 2; ++round) {
+    const Eigen::Matrix<double, 3, Eigen::Dynamic> P = C.leftCols(n).colwise() - C.leftCols(n).rowwise().mean();
+    const Eigen::JacobiSVD<Eigen::Matrix<double, 3, Eigen::Dynamic>> svd(P, Eigen::ComputeFullU);
+    if (svd.singularValues()[2] > 1e-9 * scale) break;
+    add(svd.matrixU().col(2));
+    add(-svd.matrixU().col(2));
+  }
+  keys.resize(n);
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> Cn = C.leftCols(n);
+  return growToOrigin<3>(workspace<3>(scale), [&](const Vec<3>& d) { return lp(d); }, Cn, keys, scale,
+                         Goal::Epsilon);
+}
+
+// Origin strictly inside the 6-D L-infinity GWS (the simplex walk, rarely the inner polytope).
+bool linfForceClosure(const WrenchSet& set) {
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> W = set.wrenches;
+  const double scale = wrenchScale(set.wrenches);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> C;
+  std::vector<std::uint64_t> keys;
+  minkowskiCandidates<6>(set, W, C, keys);
+  return growToOrigin<6>(workspace<6>(scale), MinkowskiSupport<6>{W, set.contact_begin}, C, keys, scale,
+                         Goal::ForceClosure) > 0;
+}
+
 // Rows of the force (first) or torque (last) components: 3 + 3, or 2 + 1 when planar.
 template <int D>
 Vec<D> rowMask(bool force) {
@@ -727,11 +888,19 @@ Vec<D> rowMask(bool force) {
 // The fallback's Minkowski enumeration stops at limits.max_hull_points (InputError naming it):
 // a 7-contact three-finger grasp on 061_foam_brick pruned to 979, 9185, 39446 points, whose
 // hulls took minutes and a gigabyte per score without a limit.
+// 6-D sets: the slice method, then (numerical trouble) the 6-D gauge; planar sets, whose 6-D
+// gauge is cheap: that gauge. Then the Qhull reference.
 double physicalGauge(const WrenchSet& physical, bool force, const ReferenceLimits& limits) {
   checkDim(physical.wrenches);
   try {
-    return physical.dim == 6 ? linfGauge<6>(physical, rowMask<6>(force))
-                             : linfGauge<3>(physical, rowMask<3>(force));
+    if (physical.dim == 6) {
+      try {
+        return linfForceClosure(physical) ? sliceGauge(physical, force) : 0.0;
+      } catch (const Inconsistent&) {
+      }
+      return linfGauge<6>(physical, rowMask<6>(force));
+    }
+    return linfGauge<3>(physical, rowMask<3>(force));
   } catch (const Inconsistent&) {
     return force ? gravityResistanceQhull(physical, limits.max_hull_points)
                  : torqueResistanceQhull(physical, limits.max_hull_points);
@@ -778,6 +947,15 @@ double gravityResistanceFast(const WrenchSet& physical, const ReferenceLimits& l
 }
 double torqueResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits) {
   return physicalGauge(physical, false, limits);
+}
+
+double detail::physicalGaugeInnerPolytope(const WrenchSet& physical, bool force) {
+  checkDim(physical.wrenches);
+  try {
+    return physical.dim == 6 ? linfGauge<6>(physical, rowMask<6>(force)) : linfGauge<3>(physical, rowMask<3>(force));
+  } catch (const Inconsistent&) {
+    throw NumericalError("the 6-D inner polytope became inconsistent");
+  }
 }
 
 void requireQhullSize(long wrenches, const ReferenceLimits& limits, const std::string& what) {

@@ -113,10 +113,18 @@ WrenchSet physicalWrenches(const WrenchSet& set);
 /// torque about it) is resisted: min over unit force directions d of max{s : (s d, 0) in the
 /// L-infinity GWS of `physical`}, i.e. the inradius of the GWS's slice torque = 0, the smallest
 /// b_i / |a_i,force| over its facets. 0 when not force-closure. `physical` from
-/// physicalWrenches. The fast path grows the inner polytope under that facet distance.
+/// physicalWrenches. The fast path (6-D sets): the epsilon of the 3-D slice itself, by the inner
+/// polytope over the slice's support, a small linear program solved by one warm-started simplex
+/// tableau; planar sets, or numerical trouble: the 6-D inner polytope grown under that facet
+/// distance (then the Qhull reference).
 double gravityResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits = {});
 /// The same for a pure torque [N m]: smallest b_i / |a_i,torque|.
 double torqueResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits = {});
+namespace detail {
+/// The 6-D inner-polytope gauge alone (the fast path's fallback), for cross-checks; throws
+/// NumericalError on numerical trouble instead of falling back.
+double physicalGaugeInnerPolytope(const WrenchSet& physical, bool force);
+}  // namespace detail
 /// Reference: the facets of the enumerated Minkowski sum (Qhull). Throws std::invalid_argument
 /// when the enumeration would exceed max_points.
 double gravityResistanceQhull(const WrenchSet& physical, long max_points);
