@@ -5,7 +5,8 @@
 //    (textured_simple_reoriented.obj of 006_mustard_bottle, 005_tomato_soup_can,
 //    035_power_drill) with time_limit 0, a fixed candidate budget (parallel-jaw 20000,
 //    three-finger 256, the Franka hand a tenth of the jaw's, Allegro and the linkage gripper
-//    (examples/hands/linkage_gripper.json, in the repository) 256), num_grasps 10, seed 1. Rate = candidates_evaluated / search_time_s
+//    (examples/hands/linkage_gripper.json, in the repository) 256), num_grasps 10, seed 1, every case
+//    ranked by `plan`'s default metric (gravity_resistance; --metric). Rate = candidates_evaluated / search_time_s
 //    (setup: mass properties, BVHs, surface pool and OMPL space, is left out and reported apart).
 //    The three-finger hand closes three revolute fingers by conservative advancement, about
 //    2,800-3,300 candidates/s (one thread) on these scans (README "Planner benchmarks"): its default budget
@@ -47,6 +48,8 @@
 //   build/bin/bench_planner --quick                 smoke run: 2 reps, budgets 5000/64, cap 512
 //   build/bin/bench_planner --reps 9 --candidates 20000,4000
 //   build/bin/bench_planner --benchmark_filter=rate/parallel-jaw   (any Google Benchmark flag)
+//   build/bin/bench_planner --metric epsilon_l1     rank (and so score every candidate) by another
+//                                                   metric than `plan`'s default, gravity_resistance
 #include "graspsynth/bench/mesh_set.hpp"
 #include "graspsynth/bench/summary.hpp"
 #include "graspsynth/core/frames.hpp"
@@ -58,6 +61,7 @@
 #include "graspsynth/geometry/sampling.hpp"
 #include "graspsynth/planner/grasp.hpp"
 #include "graspsynth/planner/hand.hpp"
+#include "graspsynth/planner/plan_settings.hpp"
 #include "graspsynth/planner/hand_loader.hpp"
 #include "graspsynth/planner/planner.hpp"
 
@@ -95,8 +99,17 @@ struct Settings {
   long other_candidates = 256;    // three-finger rate budget (the first round alone; see the comment at the top)
   std::vector<long> first_budgets = {64, 512, 5000};
   long check_candidates = 5000;   // checks/ budget
+  std::string metric = gp::PlanSettings{}.metric;  // the ranking metric: `plan`'s default
 };
 Settings settings;
+
+// PlanOptions' defaults with the ranking metric of the run (the library's default is epsilon_l1;
+// `plan` and the Python module rank by gravity_resistance).
+gp::PlanOptions planOptions() {
+  gp::PlanOptions o;
+  gp::setScoreMetric(o, settings.metric);
+  return o;
+}
 
 const std::vector<std::string> kHands = {"parallel-jaw", "three-finger"};
 // URDF hands, by benchmark name: the config (source-relative) and the ../shared/hands folder it
@@ -211,7 +224,7 @@ void registerRate(const std::string& object, const std::string& hand_name, int t
   benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
     const gp::Hand& h = hand(hand_name);
     const g::TriangleMesh& m = mesh(path, g::Units::M);
-    gp::PlanOptions o;
+    gp::PlanOptions o = planOptions();
     o.time_limit = 0;
     o.max_candidates = rateBudget(hand_name);
     o.num_grasps = 10;
@@ -261,7 +274,7 @@ void registerFirst(const gb::BenchMesh& bm, const std::string& set, const std::s
   benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
     const gp::Hand& h = hand(hand_name);
     const g::TriangleMesh& m = mesh(bm.path, bm.units);
-    gp::PlanOptions o;
+    gp::PlanOptions o = planOptions();
     o.time_limit = 0;
     o.num_grasps = 10;
     o.threads = 1;
@@ -322,7 +335,7 @@ void registerChecks(const std::string& object, const std::string& variant, int r
   benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
     const gp::Hand& h = hand("parallel-jaw");
     const g::TriangleMesh& m = mesh(path, g::Units::M);
-    gp::PlanOptions o;
+    gp::PlanOptions o = planOptions();
     o.time_limit = 0;
     o.max_candidates = settings.check_candidates;
     o.seed = kSeed;
@@ -399,7 +412,7 @@ void registerRobust(const std::string& object, const std::string& hand_name) {
   benchmark::RegisterBenchmark(("robust/" + hand_name + "/" + object).c_str(), [=](benchmark::State& state) {
     const gp::Hand& h = hand(hand_name);
     const g::TriangleMesh& m = mesh(path, g::Units::M);
-    gp::PlanOptions o;
+    gp::PlanOptions o = planOptions();
     o.time_limit = 0;
     o.max_candidates = hand_name == "parallel-jaw" ? 5000 : settings.other_candidates;
     o.seed = kSeed;
@@ -469,9 +482,9 @@ void printSummary() {
   if (getrusage(RUSAGE_SELF, &usage) == 0)
     std::printf("Peak RSS of this run (all cases, one process): %.1f MiB\n", usage.ru_maxrss / 1024.0);
   if (!rate_order.empty()) {
-    std::printf("Candidates per second (median over reps; search phase, wall; seed %llu; 1 and 2 threads interleaved)\n",
-                static_cast<unsigned long long>(kSeed));
-    std::printf("%-20s %-13s %6s %5s %8s %10s %10s %6s %6s %8s %8s %8s %8s %8s %9s %5s\n", "object (scan)", "hand", "cands",
+    std::printf("Candidates per second (median over reps; search phase, wall; seed %llu; ranked by %s; 1 and 2 threads interleaved)\n",
+                static_cast<unsigned long long>(kSeed), settings.metric.c_str());
+    std::printf("%-20s %-13s %6s %5s %8s %10s %10s %6s %6s %8s %8s %8s %8s %8s %8s %9s %5s\n", "object (scan)", "hand", "cands",
                 "reps", "setup s", "cand/s 1T", "cand/s 2T", "2T/1T", "fc", "fc/s 1T", "fc/s 2T", "wall 1T", "wall 2T",
                 "CPU 1T", "CPU 2T", "CPU/wall2", "same");
     for (const auto& key : rate_order) {
@@ -608,6 +621,14 @@ void parseOwnFlags(int& argc, char** argv) {
       settings.check_candidates = 2000;
     } else if (a == "--reps" || a.rfind("--reps=", 0) == 0) {
       settings.reps = static_cast<int>(parsePositive("--reps", value("--reps")));
+    } else if (a == "--metric" || a.rfind("--metric=", 0) == 0) {
+      settings.metric = value("--metric");
+      gp::PlanOptions o;
+      try {
+        gp::setScoreMetric(o, settings.metric);
+      } catch (const std::exception& e) {
+        throw std::invalid_argument(std::string("--metric: ") + e.what());
+      }
     } else if (a == "--candidates" || a.rfind("--candidates=", 0) == 0) {
       const std::string v = value("--candidates");
       const auto comma = v.find(',');
