@@ -61,8 +61,8 @@
 #include "graspsynth/geometry/sampling.hpp"
 #include "graspsynth/planner/grasp.hpp"
 #include "graspsynth/planner/hand.hpp"
-#include "graspsynth/planner/plan_settings.hpp"
 #include "graspsynth/planner/hand_loader.hpp"
+#include "graspsynth/planner/plan_settings.hpp"
 #include "graspsynth/planner/planner.hpp"
 
 #include <benchmark/benchmark.h>

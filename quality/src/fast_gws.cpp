@@ -885,11 +885,16 @@ Vec<D> rowMask(bool force) {
   return mask;
 }
 
-// The fallback's Minkowski enumeration stops at limits.max_hull_points (InputError naming it):
-// a 7-contact three-finger grasp on 061_foam_brick pruned to 979, 9185, 39446 points, whose
-// hulls took minutes and a gigabyte per score without a limit.
-// 6-D sets: the slice method, then (numerical trouble) the 6-D gauge; planar sets, whose 6-D
-// gauge is cheap: that gauge. Then the Qhull reference.
+// The inner polytope of the whole GWS grown under the facet distance in the selected rows.
+double innerPolytopeGauge(const WrenchSet& physical, bool force) {
+  return physical.dim == 6 ? linfGauge<6>(physical, rowMask<6>(force)) : linfGauge<3>(physical, rowMask<3>(force));
+}
+
+// 6-D sets: the slice method, then (numerical trouble) the inner polytope of the whole GWS;
+// planar sets, whose inner polytope is cheap: that one. Then the Qhull reference, whose
+// Minkowski enumeration stops at limits.max_hull_points (InputError naming it): a 7-contact
+// three-finger grasp on 061_foam_brick pruned to 979, 9185, 39446 points, whose hulls took
+// minutes and a gigabyte per score without a limit.
 double physicalGauge(const WrenchSet& physical, bool force, const ReferenceLimits& limits) {
   checkDim(physical.wrenches);
   try {
@@ -898,9 +903,8 @@ double physicalGauge(const WrenchSet& physical, bool force, const ReferenceLimit
         return linfForceClosure(physical) ? sliceGauge(physical, force) : 0.0;
       } catch (const Inconsistent&) {
       }
-      return linfGauge<6>(physical, rowMask<6>(force));
     }
-    return linfGauge<3>(physical, rowMask<3>(force));
+    return innerPolytopeGauge(physical, force);
   } catch (const Inconsistent&) {
     return force ? gravityResistanceQhull(physical, limits.max_hull_points)
                  : torqueResistanceQhull(physical, limits.max_hull_points);
@@ -952,9 +956,9 @@ double torqueResistanceFast(const WrenchSet& physical, const ReferenceLimits& li
 double detail::physicalGaugeInnerPolytope(const WrenchSet& physical, bool force) {
   checkDim(physical.wrenches);
   try {
-    return physical.dim == 6 ? linfGauge<6>(physical, rowMask<6>(force)) : linfGauge<3>(physical, rowMask<3>(force));
+    return innerPolytopeGauge(physical, force);
   } catch (const Inconsistent&) {
-    throw NumericalError("the 6-D inner polytope became inconsistent");
+    throw NumericalError("the inner polytope became inconsistent");
   }
 }
 

@@ -121,7 +121,7 @@ double gravityResistanceFast(const WrenchSet& physical, const ReferenceLimits& l
 /// The same for a pure torque [N m]: smallest b_i / |a_i,torque|.
 double torqueResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits = {});
 namespace detail {
-/// The 6-D inner-polytope gauge alone (the fast path's fallback), for cross-checks; throws
+/// The inner polytope of the whole GWS alone (the 6-D fast path's fallback), for cross-checks; throws
 /// NumericalError on numerical trouble instead of falling back.
 double physicalGaugeInnerPolytope(const WrenchSet& physical, bool force);
 }  // namespace detail
