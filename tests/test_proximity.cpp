@@ -966,8 +966,10 @@ TEST(Proximity, FaceNormalAt) {
     corners.col(k) = Eigen::Vector3d(k & 1 ? 0.1 : -0.1, k & 2 ? 0.2 : -0.2, k & 4 ? 0.3 : -0.3);
   const g::Shape hull = g::Shape::convex(corners);
   for (const g::Shape* s : {&box, &hull}) {
-    EXPECT_TRUE(s->faceNormalAt({0.1, 0.05, -0.1}, 1e-6).isApprox(Eigen::Vector3d::UnitX(), 1e-12)) << s->typeName();
-    EXPECT_TRUE(s->faceNormalAt({0.03, -0.2 + 5e-7, 0.29}, 1e-6).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
+    EXPECT_TRUE(s->faceNormalAt({0.1, 0.05, -0.1}, 1e-6).isApprox(Eigen::Vector3d::UnitX(), 1e-12))
+        << s->typeName();
+    EXPECT_TRUE(
+        s->faceNormalAt({0.03, -0.2 + 5e-7, 0.29}, 1e-6).isApprox(-Eigen::Vector3d::UnitY(), 1e-12));
     // Across the diagonal of the face's two triangles: still the face.
     EXPECT_TRUE(s->faceNormalAt({-0.05, 0.1, 0.3}, 1e-6).isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
     EXPECT_TRUE(s->faceNormalAt({0.1, 0.2, 0.0}, 1e-6).isZero());       // an edge

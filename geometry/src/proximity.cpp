@@ -3,9 +3,8 @@
 // whose per-triangle tests are FCL 0.7's narrow phase (libccd for intersection, FCL's GJK for
 // distance), the same calls FCL's own BVH traversal makes, except closed forms for boxes
 // (box_sweep) and round shapes, and the library's GJK for convex shapes (convex_sweep). FCL's
-// BVHs of the object are built
-// only for mesh-shaped hand links (mesh-mesh) or when ProximityOptions::object_tree asks for the
-// FCL reference. The only file that includes FCL.
+// BVHs of the object are built only for mesh-shaped hand links (mesh-mesh) or when
+// ProximityOptions::object_tree asks for the FCL reference. The only file that includes FCL.
 #include "graspsynth/geometry/proximity.hpp"
 
 #include "graspsynth/geometry/mass_properties.hpp"

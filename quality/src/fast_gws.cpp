@@ -837,10 +837,10 @@ class SliceLP {
 // The inradius of the slice (0 when the slice has no interior around the origin). The
 // candidates for the first simplex are the supports along the 6 axis directions, then along the
 // normals of their affine hull while it is flat (a thin slice can put them all on one plane).
-double sliceGauge(const WrenchSet& set, bool force) {
+double sliceGauge(const Eigen::Matrix<double, 6, Eigen::Dynamic>& W, const std::vector<int>& begin,
+                  bool force) {
   thread_local SliceLP lp;
-  const Eigen::Matrix<double, 6, Eigen::Dynamic> W = set.wrenches;
-  lp.init(W, set.contact_begin, force);
+  lp.init(W, begin, force);
   const double scale = wrenchScale(W.middleRows(force ? 0 : 3, 3));
   Eigen::Matrix<double, 3, 10> C;
   std::vector<std::uint64_t> keys(10);
@@ -859,14 +859,12 @@ double sliceGauge(const WrenchSet& set, bool force) {
     add(-svd.matrixU().col(2));
   }
   keys.resize(n);
-  const Eigen::Matrix<double, 3, Eigen::Dynamic> Cn = C.leftCols(n);
-  return growToOrigin<3>(workspace<3>(scale), [&](const Vec<3>& d) { return lp(d); }, Cn, keys, scale,
-                         Goal::Epsilon);
+  return growToOrigin<3>(workspace<3>(scale), [&](const Vec<3>& d) { return lp(d); }, C.leftCols(n), keys,
+                         scale, Goal::Epsilon);
 }
 
 // Origin strictly inside the 6-D L-infinity GWS (the simplex walk, rarely the inner polytope).
-bool linfForceClosure(const WrenchSet& set) {
-  const Eigen::Matrix<double, 6, Eigen::Dynamic> W = set.wrenches;
+bool linfForceClosure(const WrenchSet& set, const Eigen::Matrix<double, 6, Eigen::Dynamic>& W) {
   const double scale = wrenchScale(set.wrenches);
   Eigen::Matrix<double, 6, Eigen::Dynamic> C;
   std::vector<std::uint64_t> keys;
@@ -899,8 +897,9 @@ double physicalGauge(const WrenchSet& physical, bool force, const ReferenceLimit
   checkDim(physical.wrenches);
   try {
     if (physical.dim == 6) {
+      const Eigen::Matrix<double, 6, Eigen::Dynamic> W = physical.wrenches;
       try {
-        return linfForceClosure(physical) ? sliceGauge(physical, force) : 0.0;
+        return linfForceClosure(physical, W) ? sliceGauge(W, physical.contact_begin, force) : 0.0;
       } catch (const Inconsistent&) {
       }
     }
