@@ -801,6 +801,43 @@ TEST(Proximity, CapsuleDistanceMatchesBruteForce) {
   EXPECT_GT(compared, 400);
 }
 
+// Finger-sized capsules lying along a tessellated cylinder (a curved surface whose facets
+// beneath the capsule are all nearly as near as the nearest: the case the tree's separating-axis
+// bounds prune), nearly parallel to its axis or tilted, 0.1-5 mm off the surface: the capsule's
+// distance on the tree equals the brute force over all triangles.
+TEST(Proximity, CapsuleAlongCurvedSurfaceMatchesBruteForce) {
+  const double R = 0.03, r = 0.009, len = 0.06;
+  const g::TriangleMesh mesh = g::makeCylinder(R, 0.12, 96);
+  const g::ObjectProximity object(mesh);
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int hint = -1;
+  for (int q = 0; q < 150; ++q) {
+    const double azimuth = 2 * M_PI * u01(rng), gap = 1e-4 + 5e-3 * u01(rng);
+    const double tilt = (q % 3 == 0 ? 0.6 : 0.05) * (u01(rng) - 0.5);
+    const Eigen::Vector3d radial(std::cos(azimuth), std::sin(azimuth), 0.0);
+    const Eigen::Vector3d tangent(-radial.y(), radial.x(), 0.0);
+    const Eigen::Vector3d axis = (Eigen::Vector3d::UnitZ() + tilt * (u01(rng) < 0.5 ? radial : tangent)).normalized();
+    // The capsule's centre at the gap above the facets' plane (inscribed radius R cos(pi / 96)
+    // below R) plus what the tilt lifts: the brute force says how far it really is.
+    const Eigen::Vector3d centre = (R + r + gap + 0.5 * len * std::abs(axis.dot(radial))) * radial +
+                                   Eigen::Vector3d(0, 0, 0.04 * (u01(rng) - 0.5));
+    const Eigen::Vector3d p0 = centre - 0.5 * len * axis, p1 = centre + 0.5 * len * axis;
+    double brute = std::numeric_limits<double>::infinity();
+    for (Eigen::Index t = 0; t < mesh.triangles.cols(); ++t)
+      brute = std::min(brute, bruteSegmentTriangle(p0, p1, mesh.vertices.col(mesh.triangles(0, t)),
+                                                   mesh.vertices.col(mesh.triangles(1, t)),
+                                                   mesh.vertices.col(mesh.triangles(2, t))));
+    ASSERT_GT(brute, r) << q;
+    Eigen::Isometry3d X = at(centre);
+    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+    const g::Shape capsule = g::Shape::capsule(r, len);
+    ASSERT_NEAR(object.distanceLowerBound(capsule, X), brute - r, 1e-9) << q;
+    ASSERT_NEAR(object.distanceLowerBound(capsule, X, std::numeric_limits<double>::infinity(), nullptr, &hint), brute - r, 1e-9) << q;
+    ASSERT_NEAR(object.distance(capsule, X).distance, brute - r, 1e-9) << q;
+  }
+}
+
 // The cheap distance bound never exceeds FCL's distance, and equals it for spheres and capsules
 // (the shapes whose enclosing capsule is the shape itself).
 TEST(Proximity, DistanceLowerBound) {

@@ -293,9 +293,9 @@ double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vect
   const Eigen::Vector3d d = p1 - p0;
   const double dd = d.squaredNorm();
   const double inv_dd = dd > 0 ? 1.0 / dd : 0.0;
-  auto distance2To = [&](const Eigen::Vector3d& c) {  // squared, from c to the segment
+  auto offsetTo = [&](const Eigen::Vector3d& c) {  // c less the nearest point of the segment
     const double u = std::clamp((c - p0).dot(d) * inv_dd, 0.0, 1.0);
-    return (p0 + u * d - c).squaredNorm();
+    return Eigen::Vector3d(c - p0 - u * d);
   };
   double best2 = cap * cap;
   double best = cap;  // sqrt(best2)
@@ -311,23 +311,40 @@ double TriangleBvh::segmentDistance(const Eigen::Vector3d& p0, const Eigen::Vect
     }
   };
   if (triangle && *triangle >= 0 && *triangle < triangleCount()) test(slotOf(*triangle));
+  // Lower bounds of a node or a triangle about a point c (box centre, centroid) at the offset
+  // w = c - q from its nearest point q of the segment: |w| less the radius about c (half
+  // diagonal, vertex radius; squared, no square root, when it prunes), else the separating axis
+  // along w: the segment projects onto it at or below q (q is nearest to c), the box or the
+  // triangle reaches down to |w| less its extent along w. On a finger lying along a curved
+  // surface this prunes most of the triangles beneath it that the radius keeps.
   nearestFirst(
       best2, 0.0,
       [&](const Node& n) {
-        // Two lower bounds, squared and without a square root: the node is pruned when the
-        // segment's distance to the box centre less the box's half diagonal reaches the best
-        // (tighter for a long diagonal segment, whose box is large); otherwise the distance
-        // between the node's box and the segment's box orders the search.
-        const double boxes = (n.lo - hi).cwiseMax(lo - n.hi).cwiseMax(0.0).squaredNorm();
+        const Eigen::Vector3d w = offsetTo(0.5 * (n.lo + n.hi));
+        const double centre2 = w.squaredNorm();
         const double reach = n.half_diagonal + best;
-        return distance2To(0.5 * (n.lo + n.hi)) >= reach * reach ? inf : boxes;
+        if (centre2 >= reach * reach) return inf;
+        // The distance between the node's box and the segment's box orders the search.
+        const double boxes = (n.lo - hi).cwiseMax(lo - n.hi).cwiseMax(0.0).squaredNorm();
+        if (!(centre2 > 0)) return boxes;
+        const double len = std::sqrt(centre2);
+        const double axis = len - w.cwiseAbs().dot(n.hi - n.lo) * (0.5 / len);
+        if (axis >= best) return inf;
+        return axis > 0 ? std::max(boxes, axis * axis) : boxes;
       },
       [&](int s) {
         const Tri& tri = tris_[static_cast<std::size_t>(s)];
-        // Cheap rejection first: the segment's distance to the triangle's centroid minus the
-        // triangle's radius about it bounds the distance from below (squared: no square root).
+        const Eigen::Vector3d w = offsetTo(tri.centre);
+        const double centre2 = w.squaredNorm();
         const double reach = tri.radius + best;
-        if (distance2To(tri.centre) >= reach * reach) return;
+        if (centre2 >= reach * reach) return;
+        if (centre2 > 0) {
+          // The vertices' offsets from the centroid along w, times |w|: -(a + b) / 3,
+          // (2 a - b) / 3 and (2 b - a) / 3 with a = e1.w, b = e2.w.
+          const double len = std::sqrt(centre2);
+          const double a = tri.e1.dot(w), b = tri.e2.dot(w);
+          if (len + std::min({-(a + b), 2.0 * a - b, 2.0 * b - a}) / (3.0 * len) >= best) return;
+        }
         test(s);
       });
   return std::sqrt(best2);
