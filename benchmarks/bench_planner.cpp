@@ -283,7 +283,6 @@ void registerFirst(const gb::BenchMesh& bm, const std::string& set, const std::s
       FirstSample s;
       s.object = bm.name;
       for (long budget : settings.first_budgets) {
-        if (isMeshHand(hand_name) && budget > 512 && budget != settings.first_budgets.front()) break;  // ~100 cand/s
         o.max_candidates = budget;
         s.budget = budget;
         const gp::PlanResult r = gp::planGrasps(h, m, o);
