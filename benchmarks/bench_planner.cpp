@@ -9,7 +9,7 @@
 //    ranked by `plan`'s default metric (gravity_resistance; --metric). Rate = candidates_evaluated / search_time_s
 //    (setup: mass properties, BVHs, surface pool and OMPL space, is left out and reported apart).
 //    The three-finger hand closes three revolute fingers by conservative advancement, about
-//    2,800-3,300 candidates/s (one thread) on these scans (README "Planner benchmarks"): its default budget
+//    5,500-6,900 candidates/s (one thread) on these scans (README "Planner benchmarks"): its default budget
 //    is 8 batches, all in the first round (rounds after the first refine near the best grasps,
 //    whose candidates close more often and run slower); `--candidates 20000,4000` measures that.
 //    Threads 1 and 2 run interleaved (1,2,1,2,... --reps times each: registration order, so a
@@ -44,7 +44,7 @@
 // After the run: per object and hand the median cand/s at 1 and 2 threads and their ratio, and
 // per hand and mesh set the median time to the first force-closure grasp over objects.
 //
-//   build/bin/bench_planner                         everything (~2 min on 2 idle cores)
+//   build/bin/bench_planner                         everything (~2.5 min on 2 idle cores)
 //   build/bin/bench_planner --quick                 smoke run: 2 reps, budgets 5000/64, cap 512
 //   build/bin/bench_planner --reps 9 --candidates 20000,4000
 //   build/bin/bench_planner --benchmark_filter=rate/parallel-jaw   (any Google Benchmark flag)
