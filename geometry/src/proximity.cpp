@@ -689,16 +689,17 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
 DistanceResult ObjectProximity::distance(const Shape& shape,
                                          const Eigen::Isometry3d& X_object_shape, int* hint) const {
   DistanceResult out;
-  // Round shapes on the own tree: the closed-form distance (a lower bound where GJK takes over)
-  // is <= 0 at the first triangle the shape's core comes within its radius of, and stops the
-  // search there; a positive result is the distance of disjoint shapes, without a collision query.
+  // Round and convex shapes on the own tree: the distance search stops at the first triangle
+  // the shape touches (the closed form of round shapes, a lower bound where GJK takes over, is
+  // <= 0 there; the convex GJK is 0), so a positive result is the distance of disjoint shapes,
+  // without a collision query.
   const Shape::Type type = shape.type();
   std::optional<fcl::DistanceResultd> round;
-  if (!impl_->useFcl(shape) && isRound(type)) {
+  if (!impl_->useFcl(shape) && (isRound(type) || type == Shape::Type::Convex)) {
     round = impl_->rawDistance(shape, X_object_shape, hint);
     if (!(round->min_distance > 0)) round.reset();
   }
-  // Otherwise collision first: the distance traversal is unsigned and slow when the shapes
+  // Otherwise collision first: FCL's distance traversal is unsigned and slow when the shapes
   // intersect (it cannot prune), while the collision query stops early.
   const PenetrationResult pen = round ? PenetrationResult{} : penetration(shape, X_object_shape, 4);
   if (pen.colliding) {
