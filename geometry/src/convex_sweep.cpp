@@ -213,7 +213,8 @@ bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d
 
 double convexTriangleDistance(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
-                              Eigen::Vector3d& on_polytope, Eigen::Vector3d& on_triangle) {
+                              Eigen::Vector3d& on_polytope, Eigen::Vector3d& on_triangle,
+                              double cutoff) {
   const MinkowskiSupport support{vertices, {v0, v0 + e1, v0 + e2}};
   const Eigen::Vector3d x = Eigen::Vector3d::Zero();
   SupportPoint simplex[4];
@@ -228,6 +229,11 @@ double convexTriangleDistance(const Eigen::Matrix3Xd& vertices, const Eigen::Vec
     const SupportPoint p = support(v);
     // |v| is an upper bound of the distance, v . (x - p) / |v| a lower one.
     const double vw = v.dot(x - p.p);
+    if (vw > 0 && vw * vw >= cutoff * cutoff * v2) {
+      on_polytope.setZero();
+      on_triangle.setZero();
+      return vw / std::sqrt(v2);
+    }
     bool known = false;
     for (int i = 0; i < n; ++i) known = known || simplex[i].key == p.key;
     if (known || v2 - vw <= 1e-10 * v2 || v2 >= last_v2) break;

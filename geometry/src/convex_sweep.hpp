@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include <limits>
+
 namespace graspsynth::geometry::internal {
 
 /// Smallest s in [s_start, s_max] at which the polytope translated by s * u touches the closed
@@ -32,9 +34,12 @@ bool convexTouchesTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector
 
 /// Distance between the polytope and the closed triangle (0 when they intersect), by GJK with
 /// the same simplex routines, to a relative error of 1e-10; the nearest points of each (in the
-/// same frame) when positive.
+/// same frame) when positive. Once GJK's lower bound reaches `cutoff` (a nearer triangle is
+/// known: this one cannot be nearer) it stops and returns that bound, >= cutoff, with both
+/// points zero.
 double convexTriangleDistance(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
-                              Eigen::Vector3d& on_polytope, Eigen::Vector3d& on_triangle);
+                              Eigen::Vector3d& on_polytope, Eigen::Vector3d& on_triangle,
+                              double cutoff = std::numeric_limits<double>::infinity());
 
 }  // namespace graspsynth::geometry::internal

@@ -653,9 +653,10 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
     Eigen::Vector3d on_shape, on_triangle;
     if (si.type == Shape::Type::Convex) {
       // The GJK of the convex sweep, in the shape's frame (its nearest point stays there, as
-      // FCL's does).
+      // FCL's does), stopped once its lower bound shows the triangle no nearer than the best
+      // (~60 triangles pass the separating-axis gaps per query of an Allegro link near a scan).
       d = internal::convexTriangleDistance(si.triangle_mesh.vertices, Rt * (v0 - c), Rt * e1,
-                                           Rt * e2, on_shape, on_triangle);
+                                           Rt * e2, on_shape, on_triangle, best);
       on_triangle = c + R * on_triangle;
     } else if (!round || !exact(v0, e1, e2, lower, d, on_shape, on_triangle)) {
       if (std::max(0.0, lower) + tol > best) return;
