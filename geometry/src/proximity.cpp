@@ -695,14 +695,14 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
   // <= 0 there; the convex GJK is 0), so a positive result is the distance of disjoint shapes,
   // without a collision query.
   const Shape::Type type = shape.type();
-  std::optional<fcl::DistanceResultd> round;
+  std::optional<fcl::DistanceResultd> separated;
   if (!impl_->useFcl(shape) && (isRound(type) || type == Shape::Type::Convex)) {
-    round = impl_->rawDistance(shape, X_object_shape, hint);
-    if (!(round->min_distance > 0)) round.reset();
+    separated = impl_->rawDistance(shape, X_object_shape, hint);
+    if (!(separated->min_distance > 0)) separated.reset();
   }
   // Otherwise collision first: FCL's distance traversal is unsigned and slow when the shapes
   // intersect (it cannot prune), while the collision query stops early.
-  const PenetrationResult pen = round ? PenetrationResult{} : penetration(shape, X_object_shape, 4);
+  const PenetrationResult pen = separated ? PenetrationResult{} : penetration(shape, X_object_shape, 4);
   if (pen.colliding) {
     out.colliding = true;
     out.distance = -pen.depth;
@@ -711,7 +711,7 @@ DistanceResult ObjectProximity::distance(const Shape& shape,
     out.triangle = pen.triangle;
     return out;
   }
-  const fcl::DistanceResultd result = round ? *round : impl_->rawDistance(shape, X_object_shape, hint);
+  const fcl::DistanceResultd result = separated ? *separated : impl_->rawDistance(shape, X_object_shape, hint);
   out.distance = std::max(0.0, result.min_distance);
   out.p_object_on_object = result.nearest_points[0];
   if (result.b1 >= 0 && result.b1 < impl_->mesh.triangles.cols()) out.triangle = result.b1;
