@@ -26,6 +26,15 @@ Eigen::Isometry3d at(const Eigen::Vector3d& p) {
   return X;
 }
 
+// The pose of a capsule (its axis z) from p0 to p1: at the midpoint, z along p1 - p0 (unrotated
+// when they coincide).
+Eigen::Isometry3d along(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1) {
+  Eigen::Isometry3d X = at(0.5 * (p0 + p1));
+  if ((p1 - p0).norm() > 0)
+    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p1 - p0).toRotationMatrix();
+  return X;
+}
+
 Eigen::Isometry3d randomRotation(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
@@ -673,12 +682,6 @@ TEST(Proximity, CapsuleDistanceCaseByCase) {
       2, 3, 6, 7;
   const g::ObjectProximity object(mesh);
   const double r = 0.05;
-  auto capsuleAlong = [](const Eigen::Vector3d& p0, const Eigen::Vector3d& p1) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = 0.5 * (p0 + p1);
-    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p1 - p0).toRotationMatrix();
-    return X;
-  };
   struct Case {
     const char* what;
     Eigen::Vector3d p0, p1;
@@ -699,7 +702,7 @@ TEST(Proximity, CapsuleDistanceCaseByCase) {
   for (const Case& c : cases) {
     const double len = (c.p1 - c.p0).norm();
     const g::Shape capsule = g::Shape::capsule(r, len);
-    const Eigen::Isometry3d X = capsuleAlong(c.p0, c.p1);
+    const Eigen::Isometry3d X = along(c.p0, c.p1);
     const double expected = c.distance - r;
     bool exact = false;
     const double bound = object.distanceLowerBound(capsule, X, std::numeric_limits<double>::infinity(), &exact);
@@ -785,8 +788,7 @@ TEST(Proximity, CapsuleDistanceMatchesBruteForce) {
                                                      mesh.vertices.col(3 * t + 2)));
       if (!(brute > 10 * r)) continue;
       const double len = (p1 - p0).norm();
-      Eigen::Isometry3d X = at(0.5 * (p0 + p1));
-      if (len > 0) X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), p1 - p0).toRotationMatrix();
+      const Eigen::Isometry3d X = along(p0, p1);
       const g::Shape shape = len > 0 ? g::Shape::capsule(r, len) : g::Shape::sphere(r);
       const double bound = object.distanceLowerBound(shape, X);
       ASSERT_NEAR(bound + r, brute, 1e-9) << soup << " " << q;
@@ -829,8 +831,7 @@ TEST(Proximity, CapsuleAlongCurvedSurfaceMatchesBruteForce) {
                                                    mesh.vertices.col(mesh.triangles(1, t)),
                                                    mesh.vertices.col(mesh.triangles(2, t))));
     ASSERT_GT(brute, r) << q;
-    Eigen::Isometry3d X = at(centre);
-    X.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis).toRotationMatrix();
+    const Eigen::Isometry3d X = along(p0, p1);
     const g::Shape capsule = g::Shape::capsule(r, len);
     ASSERT_NEAR(object.distanceLowerBound(capsule, X), brute - r, 1e-9) << q;
     ASSERT_NEAR(object.distanceLowerBound(capsule, X, std::numeric_limits<double>::infinity(), nullptr, &hint), brute - r, 1e-9) << q;
