@@ -640,6 +640,80 @@ TEST(Proximity, ConvexSweepMatchesCollisionChecks) {
   EXPECT_GT(misses, 10);
 }
 
+// A square grid of n x n cells of side h at z = 0, two triangles per cell; every fifth vertex
+// lifted by up to `bump` (so that some faces are coplanar and some are not).
+g::TriangleMesh gridPlane(int n, double h, double bump, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  g::TriangleMesh mesh;
+  mesh.vertices.resize(3, (n + 1) * (n + 1));
+  mesh.triangles.resize(3, 2 * n * n);
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const int v = j * (n + 1) + i;
+      mesh.vertices.col(v) = Eigen::Vector3d((i - 0.5 * n) * h, (j - 0.5 * n) * h, v % 5 == 0 ? bump * u01(rng) : 0.0);
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int v = j * (n + 1) + i, c = 2 * (j * n + i);
+      mesh.triangles.col(c) = Eigen::Vector3i(v, v + 1, v + n + 2);
+      mesh.triangles.col(c + 1) = Eigen::Vector3i(v, v + n + 2, v + n + 1);
+    }
+  return mesh;
+}
+
+// The tree's sweep of a polytope (box or convex hull) is the earliest contact over all triangles,
+// the lowest triangle index among equally early ones, whichever way the tree is visited: it
+// equals, bit for bit, the minimum of (distance, index) over one-triangle objects, on a grid
+// with coplanar faces (a pad flat on them meets many at once: ties) and on the mug; the boxes and
+// hulls tilted at random or (every third) square to the grid, the directions random downwards.
+TEST(Proximity, SweepIsTheEarliestTriangleLowestIndexOnTies) {
+  std::mt19937_64 rng(51);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  int hits = 0, ties = 0;
+  for (const g::TriangleMesh& mesh : {gridPlane(24, 0.004, 0.002, rng), g::makeMug()}) {
+    const g::ObjectProximity object(mesh);
+    std::vector<g::ObjectProximity> single;
+    for (Eigen::Index t = 0; t < mesh.triangles.cols(); ++t) {
+      g::TriangleMesh one;
+      one.vertices.resize(3, 3);
+      for (int k = 0; k < 3; ++k) one.vertices.col(k) = mesh.vertices.col(mesh.triangles(k, t));
+      one.triangles = Eigen::Vector3i(0, 1, 2);
+      single.emplace_back(one);
+    }
+    const auto [lo, hi] = g::boundingBox(mesh);
+    for (int q = 0; q < 150; ++q) {
+      const Eigen::Vector3d size(0.004 + 0.02 * u01(rng), 0.004 + 0.02 * u01(rng), 0.004 + 0.03 * u01(rng));
+      const bool square = q % 3 == 0;
+      const g::Shape shape = q % 2 == 0 ? g::Shape::box(size) : randomHull(rng, 0.4 * size, 16);
+      Eigen::Isometry3d X = square ? Eigen::Isometry3d::Identity() : randomRotation(rng);
+      X.translation() = Eigen::Vector3d(lo.x() + (hi.x() - lo.x()) * u01(rng), lo.y() + (hi.y() - lo.y()) * u01(rng),
+                                        hi.z() + 0.03 + 0.02 * u01(rng));
+      if (object.collides(shape, X)) continue;
+      const Eigen::Vector3d d = square ? Eigen::Vector3d(-Eigen::Vector3d::UnitZ())
+                                       : Eigen::Vector3d(0.5 * n01(rng), 0.5 * n01(rng), -1.0).normalized();
+      const double max_distance = 0.2;
+      const auto hit = object.sweep(shape, X, d, max_distance);
+      std::optional<std::pair<double, int>> brute;
+      int at_best = 0;
+      for (std::size_t t = 0; t < single.size(); ++t) {
+        const auto h = single[t].sweep(shape, X, d, max_distance);
+        if (!h) continue;
+        if (!brute || h->distance < brute->first) brute = std::make_pair(h->distance, static_cast<int>(t)), at_best = 0;
+        at_best += h->distance == brute->first;
+      }
+      ASSERT_EQ(hit.has_value(), brute.has_value()) << q;
+      if (!hit) continue;
+      ++hits;
+      ties += at_best > 1;
+      ASSERT_EQ(hit->distance, brute->first) << q;
+      ASSERT_EQ(hit->triangle, brute->second) << q << " (" << at_best << " triangles as early)";
+    }
+  }
+  EXPECT_GT(hits, 200);
+  EXPECT_GT(ties, 20);
+}
+
 // Closed form on the unit cube: a capsule tilted over the +x face, a sphere off a corner.
 TEST(Proximity, DistanceLowerBoundClosedForm) {
   const g::ObjectProximity cube(g::makeBox({1, 1, 1}));

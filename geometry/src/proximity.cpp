@@ -829,8 +829,8 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     const Eigen::Matrix3d Rbt = Rb.transpose();
     const Eigen::Vector3d cb = box ? c : Eigen::Vector3d(c + R * si.box_centre);
     const Eigen::Vector3d u_box = Rbt * u;
-    const auto hit = impl_->rays.firstSwept(
-        cb, u, Rb.cwiseAbs() * h, max_distance,
+    const auto hit = impl_->rays.firstSweptBox(
+        cb, Rb, h, u, max_distance,
         [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
             double best, double& t) {
           if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t))

@@ -32,12 +32,24 @@ class TriangleBvh {
   /// about `origin`) and visited nearest entry first; `leaf(triangle, v0, e1, e2, best_t, t)`
   /// tests one triangle (vertices v0, v0 + e1, v0 + e2) and returns true, setting t <= best_t,
   /// when it is hit no later than best_t.
-  /// Returns (t, triangle), or std::nullopt when nothing is hit. first() is this with grow = 0.
+  /// Returns (t, triangle), or std::nullopt when nothing is hit; of triangles hit at the same t
+  /// the lowest index (whatever the order of the visit). first() is this with grow = 0.
   template <class Leaf>
   std::optional<std::pair<double, int>> firstSwept(const Eigen::Vector3d& origin,
                                                    const Eigen::Vector3d& direction,
                                                    const Eigen::Vector3d& grow, double t_max,
                                                    Leaf&& leaf) const;
+
+  /// firstSwept for an oriented box (centre `origin`, axes the columns of `axes`, half extents
+  /// `half`): a node is entered no sooner than both its box grown by the oriented box's
+  /// axis-aligned one and, along each of the box's own axes, the slab of the node's projection
+  /// widened by the box's, are reached (separating axes: exact bounds, tighter for a tilted box).
+  template <class Leaf>
+  std::optional<std::pair<double, int>> firstSweptBox(const Eigen::Vector3d& origin,
+                                                      const Eigen::Matrix3d& axes,
+                                                      const Eigen::Vector3d& half,
+                                                      const Eigen::Vector3d& direction, double t_max,
+                                                      Leaf&& leaf) const;
 
   /// Distance from the segment p0-p1 to the nearest triangle (0 when one intersects it), or
   /// `cap` when every triangle is at least that far (the search prunes beyond it). When the
@@ -120,6 +132,10 @@ class TriangleBvh {
   /// one triangle slot and may lower `best`. Stops once best <= floor.
   template <class Bound, class Leaf>
   void nearestFirst(double& best, double floor, Bound&& bound, Leaf&& leaf) const;
+  // The first-hit search behind firstSwept*: node_bound(node) the earliest t a node can be
+  // reached (infinity: never), leaf as theirs.
+  template <class NodeBound, class Leaf>
+  std::optional<std::pair<double, int>> firstBy(double t_max, NodeBound&& node_bound, Leaf&& leaf) const;
   bool rayBox(const Node& node, const Eigen::Vector3d& origin, const Eigen::Vector3d& inv_dir,
               const Eigen::Vector3d& grow, double t_max, double& t_enter) const;
 
@@ -246,21 +262,72 @@ std::optional<std::pair<double, int>> TriangleBvh::firstSwept(const Eigen::Vecto
                                                               const Eigen::Vector3d& grow,
                                                               double t_max, Leaf&& leaf) const {
   const Eigen::Vector3d inv = direction.cwiseInverse();
-  std::optional<std::pair<double, int>> best;
-  double best_t = t_max;
-  nearestFirst(
-      best_t, -std::numeric_limits<double>::infinity(),
+  return firstBy(
+      t_max,
       [&](const Node& node) {
         double t;
         return rayBox(node, origin, inv, grow, std::numeric_limits<double>::infinity(), t)
-                   ? t
+                   ? t - 1e-12 * (1.0 + t)  // as in firstSweptBox
                    : std::numeric_limits<double>::infinity();
       },
+      leaf);
+}
+
+template <class Leaf>
+std::optional<std::pair<double, int>> TriangleBvh::firstSweptBox(const Eigen::Vector3d& origin,
+                                                                 const Eigen::Matrix3d& axes,
+                                                                 const Eigen::Vector3d& half,
+                                                                 const Eigen::Vector3d& direction,
+                                                                 double t_max, Leaf&& leaf) const {
+  const Eigen::Vector3d inv = direction.cwiseInverse();
+  const Eigen::Matrix3d At = axes.transpose(), abs_At = At.cwiseAbs();
+  const Eigen::Vector3d grow = axes.cwiseAbs() * half;
+  const Eigen::Vector3d speed = At * direction, box_at = At * origin;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  return firstBy(
+      t_max,
+      [&](const Node& node) {
+        double t0;
+        if (!rayBox(node, origin, inv, grow, inf, t0)) return inf;
+        double t1 = inf;
+        // Along box axis k the node projects to c_k +- r_k; the box, at t, to
+        // box_at_k + t speed_k +- half_k: they overlap while |box_at_k + t speed_k - c_k| <= R.
+        const Eigen::Vector3d c = At * (0.5 * (node.lo + node.hi));
+        const Eigen::Vector3d r = abs_At * (0.5 * (node.hi - node.lo)) + half;
+        for (int k = 0; k < 3; ++k) {
+          const double p = box_at[k] - c[k];
+          if (std::abs(speed[k]) < 1e-300) {
+            if (std::abs(p) > r[k]) return inf;
+            continue;
+          }
+          double a = (-r[k] - p) / speed[k], b = (r[k] - p) / speed[k];
+          if (a > b) std::swap(a, b);
+          t0 = std::max(t0, a);
+          t1 = std::min(t1, b * (1.0 + 4.0 * std::numeric_limits<double>::epsilon()));
+          if (t0 > t1 || t1 < 0) return inf;
+        }
+        // Less the rounding of the projections: a triangle on the node's boundary hit at t must
+        // not be pruned by a bound a few ulps above t (ties go to the lowest index).
+        return t0 - 1e-12 * (1.0 + t0);
+      },
+      leaf);
+}
+
+template <class NodeBound, class Leaf>
+std::optional<std::pair<double, int>> TriangleBvh::firstBy(double t_max, NodeBound&& node_bound,
+                                                           Leaf&& leaf) const {
+  std::optional<std::pair<double, int>> best;
+  double best_t = t_max;
+  nearestFirst(
+      best_t, -std::numeric_limits<double>::infinity(), node_bound,
       [&](int s) {
         const Tri& tri = tris_[static_cast<std::size_t>(s)];
         const int triangle = order_[static_cast<std::size_t>(s)];
         double t;
-        if (leaf(triangle, tri.v0, tri.e1, tri.e2, best_t, t) && t <= best_t) {
+        // Equal times (a flat pad meeting coplanar triangles at once): the lowest index, so the
+        // triangle reported does not depend on the order the tree is visited in.
+        if (leaf(triangle, tri.v0, tri.e1, tri.e2, best_t, t) &&
+            (t < best_t || (t == best_t && (!best || triangle < best->second)))) {
           best_t = t;
           best = std::make_pair(t, triangle);
         }
