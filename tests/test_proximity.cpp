@@ -506,6 +506,17 @@ g::Shape randomHull(std::mt19937_64& rng, const Eigen::Vector3d& sigma, int coun
   return g::Shape::convex(points);
 }
 
+// The convex hull of `count` random points on an ellipsoid of semi-axes sigma: every point is a
+// vertex (the ellipsoid is strictly convex), so hulls of more than 32 points take the support
+// searches' descent over the hull's edges instead of their scan.
+g::Shape ellipsoidHull(std::mt19937_64& rng, const Eigen::Vector3d& sigma, int count) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  Eigen::Matrix3Xd points(3, count);
+  for (int k = 0; k < count; ++k)
+    points.col(k) = sigma.cwiseProduct(Eigen::Vector3d(n01(rng), n01(rng), n01(rng)).normalized());
+  return g::Shape::convex(points);
+}
+
 // A sweep of `shape` from X along the unit d, checked with the collision test: free at 16 points
 // up to the contact (each `before` short of it), in collision `after` past it, free all the way
 // on a miss; the contact point on the triangle hit, whose normal it reports.
@@ -594,8 +605,9 @@ TEST(Proximity, SweepMatchesCollisionChecks) {
   EXPECT_LE(reference_gaps.back(), 1e-8);
 }
 
-// Random convex hulls (20 points of a flattened Gaussian cloud: pads, wedges, slivers) swept at
-// the bundled mug along random directions towards it, checked with the collision test alone:
+// Random convex hulls (20 points of a flattened Gaussian cloud: pads, wedges, slivers; every
+// third 90 points on an ellipsoid) swept at the bundled mug along random directions towards it,
+// checked with the collision test alone:
 // free at every sampled point before the contact, in collision just after it, free all the way
 // on a miss; the contact point on the triangle hit and within 1 um of the hull there.
 TEST(Proximity, ConvexSweepMatchesCollisionChecks) {
@@ -608,7 +620,8 @@ TEST(Proximity, ConvexSweepMatchesCollisionChecks) {
   int hits = 0, misses = 0;
   for (int i = 0; i < samples.points.cols(); ++i) {
     const Eigen::Vector3d sigma(0.003 + 0.02 * u01(rng), 0.001 + 0.01 * u01(rng), 0.005 + 0.03 * u01(rng));
-    const g::Shape hull = randomHull(rng, sigma, 20);
+    // Every third hull of 90 vertices (support by descent over their edges).
+    const g::Shape hull = i % 3 == 2 ? ellipsoidHull(rng, sigma, 90) : randomHull(rng, sigma, 20);
     const Eigen::Vector3d n = samples.normals.col(i);
     Eigen::Isometry3d X = randomRotation(rng);
     X.translation() = samples.points.col(i) + (0.04 + 0.03 * u01(rng)) * n;
@@ -636,7 +649,7 @@ TEST(Proximity, ConvexSweepMatchesCollisionChecks) {
     }
     EXPECT_LE(out, 1.1e-6) << i;
   }
-  EXPECT_GT(hits, 150);  // measured: 192 hits, 96 misses
+  EXPECT_GT(hits, 150);
   EXPECT_GT(misses, 10);
 }
 
@@ -685,7 +698,9 @@ TEST(Proximity, SweepIsTheEarliestTriangleLowestIndexOnTies) {
     for (int q = 0; q < 150; ++q) {
       const Eigen::Vector3d size(0.004 + 0.02 * u01(rng), 0.004 + 0.02 * u01(rng), 0.004 + 0.03 * u01(rng));
       const bool square = q % 3 == 0;
-      const g::Shape shape = q % 2 == 0 ? g::Shape::box(size) : randomHull(rng, 0.4 * size, 16);
+      const g::Shape shape = q % 2 == 0   ? g::Shape::box(size)
+                             : q % 4 == 1 ? randomHull(rng, 0.4 * size, 16)
+                                          : ellipsoidHull(rng, 0.5 * size, 80);
       Eigen::Isometry3d X = square ? Eigen::Isometry3d::Identity() : randomRotation(rng);
       X.translation() = Eigen::Vector3d(lo.x() + (hi.x() - lo.x()) * u01(rng), lo.y() + (hi.y() - lo.y()) * u01(rng),
                                         hi.z() + 0.03 + 0.02 * u01(rng));
@@ -1019,18 +1034,30 @@ TEST(Proximity, ConvexCollidesMatchesMeshCollision) {
   const g::SurfaceSamples samples = surfaceSamples(mug, 1500, 4);
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  int colliding = 0;
-  for (int i = 0; i < samples.points.cols(); ++i) {
-    const g::Shape hull = randomHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), 16);
+  // The hull at sample i, 2 cm behind to 4 cm in front of the surface: whether it collides, as
+  // the same hull as a mesh says.
+  auto collides = [&](const g::Shape& hull, int i) {
     const g::Shape mesh = g::Shape::mesh(*hull.triangleMesh());
     Eigen::Isometry3d X = randomRotation(rng);
     X.translation() = samples.points.col(i) + 0.06 * (u01(rng) - 0.3) * samples.normals.col(i);
     const bool hit = object.collides(hull, X);
     EXPECT_EQ(hit, object.collides(mesh, X)) << i;
-    colliding += hit ? 1 : 0;
-  }
+    return hit;
+  };
+  int colliding = 0;
+  for (int i = 0; i < samples.points.cols(); ++i)
+    colliding += collides(randomHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), 16), i) ? 1 : 0;
   EXPECT_GT(colliding, 300);
   EXPECT_LT(colliding, 1300);  // measured: 1119 of 1500
+  // Hulls of 100 vertices (support by descent over their edges), the same check.
+  int large_colliding = 0;
+  for (int i = 0; i < 400; ++i) {
+    const g::Shape hull = ellipsoidHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), 100);
+    ASSERT_EQ(hull.triangleMesh()->vertices.cols(), 100);
+    large_colliding += collides(hull, i) ? 1 : 0;
+  }
+  EXPECT_GT(large_colliding, 80);
+  EXPECT_LT(large_colliding, 380);
   // A tetrahedron with its apex 1 um above / below the cube's +x face.
   const g::ObjectProximity cube(g::makeBox({1, 1, 1}));
   const Eigen::Matrix<double, 3, 4> tetra = (Eigen::Matrix<double, 3, 4>() << 0, 0.1, 0.1, 0.1,
@@ -1051,7 +1078,9 @@ TEST(Proximity, ConvexDistanceMatchesMeshDistance) {
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   int separated = 0;
   for (int i = 0; i < samples.points.cols(); ++i) {
-    const g::Shape hull = randomHull(rng, Eigen::Vector3d(0.005, 0.002, 0.01), 16);
+    // Every other hull of 60 vertices (support by descent over their edges).
+    const Eigen::Vector3d sigma(0.005, 0.002, 0.01);
+    const g::Shape hull = i % 2 == 0 ? randomHull(rng, sigma, 16) : ellipsoidHull(rng, sigma, 60);
     const g::Shape mesh = g::Shape::mesh(*hull.triangleMesh());
     Eigen::Isometry3d X = randomRotation(rng);
     X.translation() = samples.points.col(i) + (0.005 + 0.03 * u01(rng)) * samples.normals.col(i);
@@ -1065,7 +1094,7 @@ TEST(Proximity, ConvexDistanceMatchesMeshDistance) {
     const Eigen::Vector3d v = mug.vertices.col(mug.triangles(0, a.triangle));
     EXPECT_NEAR(object.faceNormals().col(a.triangle).dot(a.p_object_on_object - v), 0.0, 1e-12) << i;
   }
-  EXPECT_GT(separated, 200);  // measured: 294 of 400
+  EXPECT_GT(separated, 200);
 }
 
 // The flat face a point of a box or convex shape lies on: its outward normal inside a face (a

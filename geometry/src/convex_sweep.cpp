@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -115,10 +116,11 @@ Eigen::Vector3d closestOnTetrahedron(const Eigen::Vector3d q[4], double w[4]) {
 }
 
 // Support of M = triangle - polytope in direction d: the triangle's vertex farthest along d
-// minus the polytope's farthest along -d.
+// minus the polytope's farthest along -d (each search starts from the previous one's vertex).
 struct MinkowskiSupport {
-  const Eigen::Matrix3Xd& vertices;
+  const ConvexPolytope& polytope;
   Eigen::Vector3d tri[3];
+  mutable int last = 0;  // the previous search's vertex, where the next one starts
   SupportPoint operator()(const Eigen::Vector3d& d) const {
     int ia = 0;
     double best_a = d.dot(tri[0]);
@@ -126,14 +128,9 @@ struct MinkowskiSupport {
       const double x = d.dot(tri[i]);
       if (x > best_a) best_a = x, ia = i;
     }
-    Eigen::Index ih = 0;
-    double best_h = d.dot(vertices.col(0));
-    for (Eigen::Index j = 1; j < vertices.cols(); ++j) {
-      const double x = d.dot(vertices.col(j));
-      if (x < best_h) best_h = x, ih = j;
-    }
-    return SupportPoint{tri[ia] - vertices.col(ih),
-                        static_cast<std::int64_t>(ia) * vertices.cols() + ih};
+    last = polytope.lowest(d, last);
+    return SupportPoint{tri[ia] - polytope.vertices.col(last),
+                        static_cast<std::int64_t>(ia) * polytope.vertices.cols() + last};
   }
 };
 
@@ -161,18 +158,64 @@ int reduce(SupportPoint* simplex, int n, double w[4]) {
 
 }  // namespace
 
-bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& u,
+ConvexPolytope::ConvexPolytope(const TriangleMesh& hull) : vertices(hull.vertices) {
+  const auto n = static_cast<std::size_t>(vertices.cols());
+  std::vector<std::vector<int>> adjacent(n);
+  for (Eigen::Index t = 0; t < hull.triangles.cols(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const int a = hull.triangles(k, t), b = hull.triangles((k + 1) % 3, t);
+      adjacent[static_cast<std::size_t>(a)].push_back(b);
+      adjacent[static_cast<std::size_t>(b)].push_back(a);
+    }
+  neighbour_start.push_back(0);
+  for (std::vector<int>& list : adjacent) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    neighbours.insert(neighbours.end(), list.begin(), list.end());
+    neighbour_start.push_back(static_cast<int>(neighbours.size()));
+  }
+}
+
+int ConvexPolytope::lowest(const Eigen::Vector3d& d, int start) const {
+  const Eigen::Index n = vertices.cols();
+  if (n <= kScanBelow) {
+    Eigen::Index best = 0;
+    double best_x = d.dot(vertices.col(0));
+    for (Eigen::Index j = 1; j < n; ++j) {
+      const double x = d.dot(vertices.col(j));
+      if (x < best_x) best_x = x, best = j;
+    }
+    return static_cast<int>(best);
+  }
+  int at = start >= 0 && start < n ? start : 0;
+  double at_x = d.dot(vertices.col(at));
+  for (Eigen::Index steps = 0; steps < n; ++steps) {  // each step strictly lower: at most n
+    int next = at;
+    double next_x = at_x;
+    for (int k = neighbour_start[static_cast<std::size_t>(at)]; k < neighbour_start[static_cast<std::size_t>(at) + 1]; ++k) {
+      const int j = neighbours[static_cast<std::size_t>(k)];
+      const double x = d.dot(vertices.col(j));
+      if (x < next_x || (x == next_x && next != at && j < next)) next_x = x, next = j;
+    }
+    if (next == at) break;
+    at = next;
+    at_x = next_x;
+  }
+  return at;
+}
+
+bool sweepConvexTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& u,
                          const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                          const Eigen::Vector3d& e2, double s_start, double s_max,
                          double tolerance, double& s) {
-  const MinkowskiSupport support{vertices, {v0, v0 + e1, v0 + e2}};
+  const MinkowskiSupport support{polytope, {v0, v0 + e1, v0 + e2}};
   const Eigen::Vector3d* tri = support.tri;
   const double tol2 = tolerance * tolerance;
   double lambda = s_start;
   Eigen::Vector3d x = lambda * u;
   SupportPoint simplex[4];
   int n = 0;
-  Eigen::Vector3d v = x - (tri[0] - vertices.col(0));  // x minus some point of M
+  Eigen::Vector3d v = x - (tri[0] - polytope.vertices.col(0));  // x minus some point of M
   auto finish = [&] {
     s = lambda;
     return true;
@@ -211,15 +254,15 @@ bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d
   return finish();  // no convergence: a contact at lambda, never later than the true one
 }
 
-double convexTriangleDistance(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
+double convexTriangleDistance(const ConvexPolytope& polytope, const Eigen::Vector3d& v0,
                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                               Eigen::Vector3d& on_polytope, Eigen::Vector3d& on_triangle,
                               double cutoff) {
-  const MinkowskiSupport support{vertices, {v0, v0 + e1, v0 + e2}};
+  const MinkowskiSupport support{polytope, {v0, v0 + e1, v0 + e2}};
   const Eigen::Vector3d x = Eigen::Vector3d::Zero();
   SupportPoint simplex[4];
   double w[4] = {1, 0, 0, 0};
-  simplex[0] = support(-(support.tri[0] - vertices.col(0)));
+  simplex[0] = support(-(support.tri[0] - polytope.vertices.col(0)));
   int n = 1;
   Eigen::Vector3d v = x - simplex[0].p;
   double last_v2 = std::numeric_limits<double>::infinity();
@@ -246,18 +289,18 @@ double convexTriangleDistance(const Eigen::Matrix3Xd& vertices, const Eigen::Vec
   // The nearest points (for intersecting ones, some point of each).
   on_polytope.setZero();
   on_triangle.setZero();
-  const Eigen::Index nv = vertices.cols();
+  const Eigen::Index nv = polytope.vertices.cols();
   for (int i = 0; i < n; ++i) {
     on_triangle += w[i] * support.tri[simplex[i].key / nv];
-    on_polytope += w[i] * vertices.col(simplex[i].key % nv);
+    on_polytope += w[i] * polytope.vertices.col(simplex[i].key % nv);
   }
   return v.norm();
 }
 
-bool convexTouchesTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
+bool convexTouchesTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& v0,
                            const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double tolerance) {
   double s;
-  return sweepConvexTriangle(vertices, Eigen::Vector3d::UnitX(), v0, e1, e2, 0.0, 0.0, tolerance, s);
+  return sweepConvexTriangle(polytope, Eigen::Vector3d::UnitX(), v0, e1, e2, 0.0, 0.0, tolerance, s);
 }
 
 }  // namespace graspsynth::geometry::internal

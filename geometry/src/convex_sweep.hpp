@@ -3,15 +3,34 @@
 // application to continuous collision detection", 2004). Internal to the geometry library
 // (ObjectProximity::sweep of convex shapes).
 //
-// Everything is in the polytope's frame: its vertices are the columns of `vertices`, the
+// Everything is in the polytope's frame: its vertices are the columns of `polytope.vertices`, the
 // triangle's are v0, v0 + e1, v0 + e2.
 #pragma once
+
+#include "graspsynth/geometry/mesh.hpp"
 
 #include <Eigen/Core>
 
 #include <limits>
+#include <vector>
 
 namespace graspsynth::geometry::internal {
+
+/// A convex polytope's vertices and, from its hull's triangles, each vertex's neighbours, for
+/// support queries: the vertex minimising d . x. A linear function on a convex polytope has no
+/// local minimum among its vertices that is not global (the simplex method's optimality), so
+/// descent along the neighbours from any start finds it; the steps go to the best neighbour,
+/// ties to the lowest index. Polytopes of at most kScanBelow vertices are scanned instead.
+struct ConvexPolytope {
+  static constexpr int kScanBelow = 32;
+  Eigen::Matrix3Xd vertices;
+  std::vector<int> neighbour_start;  ///< neighbours of vertex i: [start[i], start[i + 1])
+  std::vector<int> neighbours;
+  ConvexPolytope() = default;
+  explicit ConvexPolytope(const TriangleMesh& hull);
+  /// Index of a vertex minimising d . x, descending from `start` (scanned: the first such).
+  int lowest(const Eigen::Vector3d& d, int start) const;
+};
 
 /// Smallest s in [s_start, s_max] at which the polytope translated by s * u touches the closed
 /// triangle (within `tolerance`), for an s_start no later than that (0, or a lower bound such as
@@ -22,14 +41,14 @@ namespace graspsynth::geometry::internal {
 /// the first contact) or refines a simplex of support points of M, until the ray's point is
 /// within `tolerance` of it. After numerical trouble (no progress within the step limit) it
 /// reports a contact at the s reached: never later than the true one.
-bool sweepConvexTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& u,
+bool sweepConvexTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& u,
                          const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                          const Eigen::Vector3d& e2, double s_start, double s_max,
                          double tolerance, double& s);
 
 /// Whether the polytope and the closed triangle intersect or come within `tolerance` (the ray
 /// cast above held at s = 0: any separating plane it finds says no). Numerical trouble says yes.
-bool convexTouchesTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
+bool convexTouchesTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& v0,
                            const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double tolerance);
 
 /// Distance between the polytope and the closed triangle (0 when they intersect), by GJK with
@@ -37,7 +56,7 @@ bool convexTouchesTriangle(const Eigen::Matrix3Xd& vertices, const Eigen::Vector
 /// same frame) when positive. Once GJK's lower bound reaches `cutoff` (a nearer triangle is
 /// known: this one cannot be nearer) it stops and returns that bound, >= cutoff, with both
 /// points zero.
-double convexTriangleDistance(const Eigen::Matrix3Xd& vertices, const Eigen::Vector3d& v0,
+double convexTriangleDistance(const ConvexPolytope& polytope, const Eigen::Vector3d& v0,
                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                               Eigen::Vector3d& on_polytope, Eigen::Vector3d& on_triangle,
                               double cutoff = std::numeric_limits<double>::infinity());

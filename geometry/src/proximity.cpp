@@ -103,6 +103,7 @@ struct Shape::Impl {
   double radius = 0.0;                                     // Sphere, Capsule, Cylinder
   double half_length = 0.0;                                // Capsule, Cylinder
   TriangleMesh triangle_mesh;                              // Convex (the hull), Mesh
+  internal::ConvexPolytope polytope;                       // Convex: the hull's vertices and edges
   // Convex, Mesh: an enclosing capsule along the principal axis of the points (shape frame),
   // for distanceLowerBound.
   Eigen::Vector3d capsule_a = Eigen::Vector3d::Zero(), capsule_b = Eigen::Vector3d::Zero();
@@ -210,6 +211,7 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
       vertices, static_cast<int>(hull.triangles.cols()), faces);
   impl->bounding_radius = hull.vertices.colwise().norm().maxCoeff();
   impl->triangle_mesh = hull;
+  impl->polytope = internal::ConvexPolytope(hull);
   impl->fitCapsule();
   const Eigen::Vector3d mean = hull.vertices.rowwise().mean();
   const Eigen::Matrix3Xd centred = hull.vertices.colwise() - mean;
@@ -512,7 +514,7 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
         if (placed.triangleGap(v0, e1, e2) > 0) return false;
         if (si.type == Shape::Type::Convex) {
           // The GJK of the convex sweep, held at the start (libccd's is several times slower).
-          hit = internal::convexTouchesTriangle(si.triangle_mesh.vertices, Rt * (v0 - c), Rt * e1,
+          hit = internal::convexTouchesTriangle(si.polytope, Rt * (v0 - c), Rt * e1,
                                                 Rt * e2, kConvexSweepTolerance);
           return hit;
         }
@@ -655,7 +657,7 @@ fcl::DistanceResultd ObjectProximity::Impl::rawDistance(const Shape& shape,
       // The GJK of the convex sweep, in the shape's frame (its nearest point stays there, as
       // FCL's does), stopped once its lower bound shows the triangle no nearer than the best
       // (~60 triangles pass the separating-axis gaps per query of an Allegro link near a scan).
-      d = internal::convexTriangleDistance(si.triangle_mesh.vertices, Rt * (v0 - c), Rt * e1,
+      d = internal::convexTriangleDistance(si.polytope, Rt * (v0 - c), Rt * e1,
                                            Rt * e2, on_shape, on_triangle, best);
       on_triangle = c + R * on_triangle;
     } else if (!round || !exact(v0, e1, e2, lower, d, on_shape, on_triangle)) {
@@ -835,7 +837,7 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
             double best, double& t) {
           if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t))
             return false;
-          return box || internal::sweepConvexTriangle(si.triangle_mesh.vertices, u_shape,
+          return box || internal::sweepConvexTriangle(si.polytope, u_shape,
                                                       Rt * (v0 - c), Rt * e1, Rt * e2, t, best,
                                                       kConvexSweepTolerance, t);
         });
