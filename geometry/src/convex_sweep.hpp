@@ -18,9 +18,10 @@ namespace graspsynth::geometry::internal {
 
 /// A convex polytope's vertices and, from its hull's triangles, each vertex's neighbours, for
 /// support queries: the vertex minimising d . x. A linear function on a convex polytope has no
-/// local minimum among its vertices that is not global (the simplex method's optimality), so
-/// descent along the neighbours from any start finds it; the steps go to the best neighbour,
-/// ties to the lowest index. Polytopes of at most kScanBelow vertices are scanned instead.
+/// local minimum among its vertices that is not global (the simplex method's optimality; the
+/// triangles' edges are the polytope's edges and diagonals of its faces), so descent along the
+/// neighbours from any start finds it; the steps go to the best neighbour, ties to the lowest
+/// index. Polytopes of at most kScanBelow vertices are scanned instead.
 struct ConvexPolytope {
   static constexpr int kScanBelow = 32;
   Eigen::Matrix3Xd vertices;

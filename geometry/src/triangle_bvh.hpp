@@ -290,8 +290,9 @@ std::optional<std::pair<double, int>> TriangleBvh::firstSweptBox(const Eigen::Ve
         double t0;
         if (!rayBox(node, origin, inv, grow, inf, t0)) return inf;
         double t1 = inf;
-        // Along box axis k the node projects to c_k +- r_k; the box, at t, to
-        // box_at_k + t speed_k +- half_k: they overlap while |box_at_k + t speed_k - c_k| <= R.
+        // Along box axis k the node projects to c_k +- its radius, the box at t to
+        // box_at_k + t speed_k +- half_k: they overlap while |box_at_k + t speed_k - c_k| <= r_k,
+        // the sum of the two radii.
         const Eigen::Vector3d c = At * (0.5 * (node.lo + node.hi));
         const Eigen::Vector3d r = abs_At * (0.5 * (node.hi - node.lo)) + half;
         for (int k = 0; k < 3; ++k) {
