@@ -28,6 +28,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
 
+def fail(message, code):
+    """One line on stderr; exit 2 for bad input, 1 for a failure of the planner."""
+    print(f"standoff_sweep: {message}", file=sys.stderr)
+    sys.exit(code)
+
+
 def window(text):
     try:
         lo, hi = (float(v) for v in text.split(","))
@@ -62,11 +68,13 @@ def main():
     try:
         with open(args.hand) as f:
             config = json.load(f)
-    except (OSError, ValueError) as e:
-        sys.exit(f"standoff_sweep: {args.hand}: {e}")
+    except OSError as e:
+        fail(f"{args.hand}: cannot read the hand config: {e.strerror}", 2)
+    except ValueError as e:
+        fail(f"{args.hand}: not JSON: {e}", 2)
     objects = scans(args.meshes) if os.path.isdir(args.meshes) else []
     if not objects:
-        sys.exit(f"standoff_sweep: {args.meshes}: no meshes found (expected <object>/textured_simple_reoriented.obj or mesh files)")
+        fail(f"{args.meshes}: no meshes found (expected <object>/textured_simple_reoriented.obj or mesh files)", 2)
     # The variant sits beside the config so that its relative urdf and mesh paths still resolve.
     folder = os.path.dirname(os.path.abspath(args.hand))
     print(f"{len(objects)} objects, {args.candidates} candidates, 1 thread, seeds 1-{args.seeds}: force-closure "
@@ -87,7 +95,9 @@ def main():
                                           "--robust-samples", "0", "--seed", str(seed), "--no-progress",
                                           "--out", out], capture_output=True, text=True)
                     if run.returncode not in (0, 3) or not os.path.exists(out):  # 3: no grasp found
-                        sys.exit(f"standoff_sweep: plan {name} failed ({run.returncode}): {run.stderr.strip()}")
+                        # The variant's errors name the user's config, not the temporary copy.
+                        error = run.stderr.strip().replace(path, args.hand)
+                        fail(f"plan {name} failed ({run.returncode}): {error}", 2 if run.returncode == 2 else 1)
                     with open(out) as f:
                         plan = json.load(f)
                     counts[i] += plan["run"]["force_closure_candidates"]
