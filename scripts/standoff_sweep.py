@@ -90,6 +90,8 @@ def main():
                 json.dump(config, f)
             for i, (name, mesh) in enumerate(objects):
                 for seed in range(1, args.seeds + 1):
+                    if os.path.exists(out):  # never read the previous run's plan
+                        os.remove(out)
                     run = subprocess.run([args.graspsynth, "plan", mesh, "--hand", path, "--threads", "1",
                                           "--max-candidates", str(args.candidates), "--time-limit", "0",
                                           "--robust-samples", "0", "--seed", str(seed), "--no-progress",
