@@ -207,7 +207,7 @@ int ConvexPolytope::lowest(const Eigen::Vector3d& d, int start) const {
 bool sweepConvexTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& u,
                          const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                          const Eigen::Vector3d& e2, double s_start, double s_max,
-                         double tolerance, double& s) {
+                         double tolerance, double& s, Eigen::Vector3d* separating) {
   const MinkowskiSupport support{polytope, {v0, v0 + e1, v0 + e2}};
   const Eigen::Vector3d* tri = support.tri;
   const double tol2 = tolerance * tolerance;
@@ -231,9 +231,12 @@ bool sweepConvexTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& 
       // The plane v . y = h_M(v) has all of M behind it and x in front: the ray reaches M no
       // sooner than where it crosses that plane.
       const double vr = v.dot(u);
-      if (vr >= 0) return false;
+      // No contact: the ray runs away from the plane, or crosses it after s_max (|v| > 0 here).
+      if (vr >= 0 || lambda - vw / vr > s_max) {
+        if (separating) *separating = v.normalized();
+        return false;
+      }
       lambda -= vw / vr;
-      if (lambda > s_max) return false;
       x = lambda * u;
       advanced = true;
     }
@@ -298,9 +301,26 @@ double convexTriangleDistance(const ConvexPolytope& polytope, const Eigen::Vecto
 }
 
 bool convexTouchesTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& v0,
-                           const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double tolerance) {
+                           const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double tolerance,
+                           Eigen::Vector3d* separating) {
   double s;
-  return sweepConvexTriangle(polytope, Eigen::Vector3d::UnitX(), v0, e1, e2, 0.0, 0.0, tolerance, s);
+  return sweepConvexTriangle(polytope, Eigen::Vector3d::UnitX(), v0, e1, e2, 0.0, 0.0, tolerance, s,
+                             separating);
+}
+
+bool SeparatingAxis::separates(const ConvexPolytope& polytope, const Eigen::Vector3d& u,
+                               const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                               const Eigen::Vector3d& e2, double s_start, double s_max,
+                               double tolerance) {
+  if (axis.isZero(0.0)) return false;
+  vertex = polytope.lowest(axis, vertex);
+  // h: the support of M = triangle - polytope along the axis; the ray's point s u stays more
+  // than tolerance in front of the plane axis . y = h over [s_start, s_max] when it does at
+  // both ends (linear in s).
+  const double h = axis.dot(v0) + std::max({0.0, axis.dot(e1), axis.dot(e2)}) -
+                   axis.dot(polytope.vertices.col(vertex));
+  const double au = axis.dot(u);
+  return h + tolerance < std::min(s_start * au, s_max * au);
 }
 
 }  // namespace graspsynth::geometry::internal

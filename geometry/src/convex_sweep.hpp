@@ -41,16 +41,36 @@ struct ConvexPolytope {
 /// M's support along the current direction (every point of M is behind it, so s never passes
 /// the first contact) or refines a simplex of support points of M, until the ray's point is
 /// within `tolerance` of it. After numerical trouble (no progress within the step limit) it
-/// reports a contact at the s reached: never later than the true one.
+/// reports a contact at the s reached: never later than the true one. When false and
+/// `separating` is given, writes the unit normal of the plane that settled it (M behind it, the
+/// ray's last point in front), for SeparatingAxis to try on the next triangle.
 bool sweepConvexTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& u,
                          const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                          const Eigen::Vector3d& e2, double s_start, double s_max,
-                         double tolerance, double& s);
+                         double tolerance, double& s, Eigen::Vector3d* separating = nullptr);
 
 /// Whether the polytope and the closed triangle intersect or come within `tolerance` (the ray
 /// cast above held at s = 0: any separating plane it finds says no). Numerical trouble says yes.
+/// `separating` as above.
 bool convexTouchesTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& v0,
-                           const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double tolerance);
+                           const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double tolerance,
+                           Eigen::Vector3d* separating = nullptr);
+
+/// The last separating plane of one query (a collision test or a sweep of one polytope over
+/// many triangles), tried on the next triangle before GJK: the tree visits neighbouring
+/// triangles in turn, and a plane that separates a shape from one surface triangle usually
+/// separates it from the next (a cached separating axis). The test is sound for any axis (a
+/// plane that separates proves it); the cache only makes it likely to succeed. Starts empty.
+struct SeparatingAxis {
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();  ///< unit, or zero: none yet
+  int vertex = 0;                                  ///< the polytope's lowest vertex along it
+  /// Whether the plane normal to the axis through the polytope's lowest point, translated by
+  /// s u, has the triangle more than `tolerance` behind it for every s in [s_start, s_max]: then
+  /// the sweep (held at 0 for a collision test: u = 0) cannot touch it there.
+  bool separates(const ConvexPolytope& polytope, const Eigen::Vector3d& u, const Eigen::Vector3d& v0,
+                 const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double s_start, double s_max,
+                 double tolerance);
+};
 
 /// Distance between the polytope and the closed triangle (0 when they intersect), by GJK with
 /// the same simplex routines, to a relative error of 1e-10; the nearest points of each (in the
