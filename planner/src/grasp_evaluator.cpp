@@ -553,23 +553,31 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
     };
     if (m.translates) {
       // Exact first contact of every moving shape along its straight path, then back off by
-      // half the stop distance.
+      // half the stop distance. A shape's sweep only needs to reach the stop so far plus what
+      // still matters (half the stop distance, the contact tolerance): a contact beyond lowers
+      // no stop and is no contact after it, so it counts as none. Boxes and round shapes first:
+      // their exact sweeps are cheap and bound the hulls' and meshes'.
       X = hand_.linkPosesFromJoints(v);
       const size_t first = swept.size();
       double t_stop = 1.0;
-      for (size_t i = 0; i < m.links.size(); ++i) {
-        const int l = m.links[i];
-        const Eigen::Vector3d w = X_object_tcp.linear() * m.link_travel[i];
-        const double len = w.norm();
-        if (!(len > 1e-12)) continue;
-        const auto& shapes = shapesOf(l);
-        for (size_t k = 0; k < shapes.size(); ++k) {
-          const Eigen::Isometry3d Xs = X_object_tcp * X[l] * shapes[k].X_link_shape;
-          const auto hit = object_.sweep(shapes[k].shape, Xs, w, len);
-          swept.push_back(SweptShape{l, static_cast<int>(k), w / len, len, hit, 0.0});
-          if (hit) t_stop = std::min(t_stop, (hit->distance - 0.5 * options_.stop_distance) / len);
+      const double reach = std::max(0.5 * options_.stop_distance, options_.contact_tolerance) + 1e-9;
+      for (const bool cheap : {true, false})
+        for (size_t i = 0; i < m.links.size(); ++i) {
+          const int l = m.links[i];
+          const Eigen::Vector3d w = X_object_tcp.linear() * m.link_travel[i];
+          const double len = w.norm();
+          if (!(len > 1e-12)) continue;
+          const auto& shapes = shapesOf(l);
+          for (size_t k = 0; k < shapes.size(); ++k) {
+            const geometry::Shape::Type type = shapes[k].shape.type();
+            if (cheap != (type != geometry::Shape::Type::Convex && type != geometry::Shape::Type::Mesh)) continue;
+            const Eigen::Isometry3d Xs = X_object_tcp * X[l] * shapes[k].X_link_shape;
+            const double limit = std::min(len, std::clamp(t_stop, 0.0, 1.0) * len + reach);
+            const auto hit = object_.sweep(shapes[k].shape, Xs, w, limit);
+            swept.push_back(SweptShape{l, static_cast<int>(k), w / len, len, hit, 0.0});
+            if (hit) t_stop = std::min(t_stop, (hit->distance - 0.5 * options_.stop_distance) / len);
+          }
         }
-      }
       const double t = std::clamp(t_stop, 0.0, 1.0);
       setT(t);
       for (size_t i = first; i < swept.size(); ++i)

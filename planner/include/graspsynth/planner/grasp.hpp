@@ -164,7 +164,9 @@ struct SweptShape {
   int link = -1, shape = -1;          ///< index into Hand::links() and that link's shapes
   Eigen::Vector3d u = Eigen::Vector3d::Zero();  ///< unit sweep direction, object frame
   double travel = 0.0;                ///< length of the full sweep (open -> closed) [m]
-  std::optional<geometry::SweepHit> hit;  ///< none when the path is free
+  /// The first contact, none when the path is free up to where it matters: the mover's stop
+  /// plus max(stop_distance / 2, contact_tolerance) (a contact beyond changes nothing).
+  std::optional<geometry::SweepHit> hit;
   double gap = 0.0;                   ///< distance left along the sweep after closing [m]
 };
 
