@@ -115,6 +115,15 @@ struct Shape::Impl {
   Eigen::Matrix3d box_axes = Eigen::Matrix3d::Identity();
   Eigen::Matrix3Xd face_normals;
   Eigen::VectorXd face_offsets;
+  // The shape's extent along its own axes, [-support(-e_i), support(e_i)] (setLocalExtents).
+  Eigen::Vector3d local_lo = Eigen::Vector3d::Zero(), local_hi = Eigen::Vector3d::Zero();
+
+  void setLocalExtents() {
+    for (int i = 0; i < 3; ++i) {
+      local_hi[i] = support(Eigen::Vector3d::Unit(i));
+      local_lo[i] = -support(-Eigen::Vector3d::Unit(i));
+    }
+  }
 
   void fitCapsule() {
     const Eigen::Matrix3Xd& points = triangle_mesh.vertices;
@@ -156,6 +165,7 @@ Shape Shape::box(const Eigen::Vector3d& size) {
   impl->primitive = std::make_shared<fcl::Boxd>(size);
   impl->half_extents = 0.5 * size;
   impl->bounding_radius = 0.5 * size.norm();
+  impl->setLocalExtents();
   return Shape(impl);
 }
 
@@ -166,6 +176,7 @@ Shape Shape::sphere(double radius) {
   impl->primitive = std::make_shared<fcl::Sphered>(radius);
   impl->radius = radius;
   impl->bounding_radius = radius;
+  impl->setLocalExtents();
   return Shape(impl);
 }
 
@@ -180,6 +191,7 @@ Shape Shape::capsule(double radius, double length) {
   impl->radius = radius;
   impl->half_length = 0.5 * length;
   impl->bounding_radius = 0.5 * length + radius;
+  impl->setLocalExtents();
   return Shape(impl);
 }
 
@@ -192,6 +204,7 @@ Shape Shape::cylinder(double radius, double length) {
   impl->radius = radius;
   impl->half_length = 0.5 * length;
   impl->bounding_radius = std::hypot(radius, 0.5 * length);
+  impl->setLocalExtents();
   return Shape(impl);
 }
 
@@ -237,6 +250,7 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
     impl->face_normals.col(t) = n;
     impl->face_offsets[t] = n.dot(a);
   }
+  impl->setLocalExtents();
   return Shape(impl);
 }
 
@@ -250,6 +264,7 @@ Shape Shape::mesh(const TriangleMesh& mesh) {
   impl->bounding_radius = mesh.vertices.colwise().norm().maxCoeff();
   impl->triangle_mesh = mesh;
   impl->fitCapsule();
+  impl->setLocalExtents();
   return Shape(impl);
 }
 
@@ -334,15 +349,31 @@ struct PlacedShape {
 
   PlacedShape(const Shape::Impl& si, const Eigen::Isometry3d& X) {
     const Eigen::Matrix3d R = X.linear();
+    const Eigen::Vector3d& t = X.translation();
     axes.topRows<3>().setIdentity();
     axes.bottomRows<3>() = R.transpose();
-    for (int i = 0; i < 6; ++i) {
-      const Eigen::Vector3d d = axes.row(i).transpose();
-      const Eigen::Vector3d d_shape = R.transpose() * d;
-      const double c = d.dot(X.translation());
-      hi[i] = c + si.support(d_shape);
-      lo[i] = c - si.support(-d_shape);
+    // The object frame's axes: hulls and meshes in one pass over their vertices (R v), others
+    // by their support function. The shape's own axes: its precomputed extents.
+    if (si.type == Shape::Type::Convex || si.type == Shape::Type::Mesh) {
+      const Eigen::Matrix3Xd& V = si.triangle_mesh.vertices;
+      Eigen::Vector3d vmin = R * V.col(0), vmax = vmin;
+      for (Eigen::Index j = 1; j < V.cols(); ++j) {
+        const Eigen::Vector3d p = R * V.col(j);
+        vmin = vmin.cwiseMin(p);
+        vmax = vmax.cwiseMax(p);
+      }
+      hi.head<3>() = t + vmax;
+      lo.head<3>() = t + vmin;
+    } else {
+      for (int i = 0; i < 3; ++i) {
+        const Eigen::Vector3d d_shape = R.row(i).transpose();
+        hi[i] = t[i] + si.support(d_shape);
+        lo[i] = t[i] - si.support(-d_shape);
+      }
     }
+    const Eigen::Vector3d c = R.transpose() * t;
+    hi.tail<3>() = c + si.local_hi;
+    lo.tail<3>() = c + si.local_lo;
   }
   double boxGap(const Eigen::Vector3d& box_lo, const Eigen::Vector3d& box_hi) const {
     const Eigen::Vector3d centre = 0.5 * (box_lo + box_hi), half = 0.5 * (box_hi - box_lo);
