@@ -763,10 +763,14 @@ class SliceLP {
   SupportPoint<3> operator()(const Vec<3>& d) {
     c_.head(N_).noalias() = (d.transpose() * WR_).transpose();
     const double ctol = 1e-13 * c_.head(N_).cwiseAbs().maxCoeff();
-    auto rc = T_.row(rows_);
-    rc = c_.transpose();
+    const int w = cols_ + 1;
+    double* rc = T_.data() + static_cast<std::ptrdiff_t>(rows_) * w;
+    for (int c = 0; c < w; ++c) rc[c] = c_[c];
     for (int r = 0; r < rows_; ++r)
-      if (const double cb = c_[basis_[r]]; cb != 0) rc -= cb * T_.row(r);
+      if (const double cb = c_[basis_[r]]; cb != 0) {
+        const double* pr = T_.data() + static_cast<std::ptrdiff_t>(r) * w;
+        for (int c = 0; c < w; ++c) rc[c] -= cb * pr[c];
+      }
     const int enterable = N_ + m_;
     int degenerate = 0;
     for (int iter = 0;; ++iter) {
@@ -776,9 +780,9 @@ class SliceLP {
       int enter = -1;
       double best = ctol;
       for (int j = 0; j < enterable; ++j) {
-        if (T_(rows_, j) > best) {
+        if (rc[j] > best) {
           enter = j;
-          best = T_(rows_, j);
+          best = rc[j];
           if (bland) break;
         }
       }
@@ -820,10 +824,19 @@ class SliceLP {
   static constexpr double kPivotTol = 1e-9;  // rows have entries of order 1
   static constexpr double kTieTol = 1e-15;
 
+  // Plain loops over the row-major storage: the rows are short (a few dozen entries), where
+  // Eigen's per-expression set-up cost as much as the arithmetic.
   void pivot(int r, int j) {
-    T_.row(r) *= 1.0 / T_(r, j);
-    for (int k = 0; k <= rows_; ++k)
-      if (const double f = T_(k, j); k != r && f != 0) T_.row(k) -= f * T_.row(r);
+    const int w = cols_ + 1;
+    double* pr = T_.data() + static_cast<std::ptrdiff_t>(r) * w;
+    const double inv = 1.0 / pr[j];
+    for (int c = 0; c < w; ++c) pr[c] *= inv;
+    for (int k = 0; k <= rows_; ++k) {
+      double* pk = T_.data() + static_cast<std::ptrdiff_t>(k) * w;
+      const double f = pk[j];
+      if (k == r || f == 0) continue;
+      for (int c = 0; c < w; ++c) pk[c] -= f * pr[c];
+    }
     basis_[r] = j;
   }
 
