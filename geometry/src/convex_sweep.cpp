@@ -312,13 +312,16 @@ bool SeparatingAxis::separates(const ConvexPolytope& polytope, const Eigen::Vect
                                const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                                const Eigen::Vector3d& e2, double s_start, double s_max,
                                double tolerance) {
-  if (axis.isZero(0.0)) return false;
-  vertex = polytope.lowest(axis, vertex);
+  if (axis != measured) {  // a new axis (GJK wrote it): the polytope's lowest point along it
+    if (axis.isZero(0.0)) return false;
+    vertex = polytope.lowest(axis, vertex);
+    low = axis.dot(polytope.vertices.col(vertex));
+    measured = axis;
+  }
   // h: the support of M = triangle - polytope along the axis; the ray's point s u stays more
   // than tolerance in front of the plane axis . y = h over [s_start, s_max] when it does at
   // both ends (linear in s).
-  const double h = axis.dot(v0) + std::max({0.0, axis.dot(e1), axis.dot(e2)}) -
-                   axis.dot(polytope.vertices.col(vertex));
+  const double h = axis.dot(v0) + std::max({0.0, axis.dot(e1), axis.dot(e2)}) - low;
   const double au = axis.dot(u);
   return h + tolerance < std::min(s_start * au, s_max * au);
 }

@@ -871,11 +871,11 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
         cb, Rb, h, u, max_distance,
         [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
             double best, double& t) {
+          if (box) return internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t);
+          const Eigen::Vector3d a = Rt * (v0 - c), b = Rt * e1, d = Rt * e2;
+          if (axis.separates(si.polytope, u_shape, a, b, d, 0.0, best, kConvexSweepTolerance)) return false;
           if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t))
             return false;
-          if (box) return true;
-          const Eigen::Vector3d a = Rt * (v0 - c), b = Rt * e1, d = Rt * e2;
-          if (axis.separates(si.polytope, u_shape, a, b, d, t, best, kConvexSweepTolerance)) return false;
           return internal::sweepConvexTriangle(si.polytope, u_shape, a, b, d, t, best,
                                                kConvexSweepTolerance, t, &axis.axis);
         });
