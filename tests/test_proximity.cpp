@@ -1002,6 +1002,39 @@ TEST(Proximity, Contains) {
   EXPECT_TRUE(mug.contains({0.035 + 0.01 + 0.0225, 0, 0.0475}));  // in the handle tube
 }
 
+// Inside a box iff every |p_i| < h_i, over random points in and around it (those within 1 um
+// of a face plane skipped); a point outside an open mesh's bounding box is outside, whatever
+// its rays' parity.
+TEST(Proximity, ContainsClosedFormAndOutsideTheBoundingBox) {
+  const Eigen::Vector3d size(0.04, 0.06, 0.1), h = 0.5 * size;
+  const g::TriangleMesh box = g::makeBox(size);
+  const g::ObjectProximity object(box);
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d p(u(rng) * h.x(), u(rng) * h.y(), u(rng) * h.z());
+    if (((p.cwiseAbs() - h).cwiseAbs().array() < 1e-6).any()) continue;
+    const bool expected = (p.cwiseAbs().array() < h.array()).all();
+    EXPECT_EQ(object.contains(p), expected) << p.transpose();
+    (expected ? inside : outside) += 1;
+  }
+  EXPECT_GT(inside, 500);
+  EXPECT_GT(outside, 1500);
+  // An open mesh, a flat square at z = 0: points under it are outside its bounding box (two of
+  // their three rays cross the square once, an odd parity).
+  g::TriangleMesh square;
+  square.vertices.resize(3, 4);
+  square.vertices << -0.5, 0.5, 0.5, -0.5, -0.5, -0.5, 0.5, 0.5, 0, 0, 0, 0;
+  square.triangles.resize(3, 2);
+  square.triangles << 0, 0, 1, 2, 2, 3;
+  const g::ObjectProximity sheet(square);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d p(0.05 * u(rng), 0.05 * u(rng), -0.01 - 0.05 * std::abs(u(rng)));
+    EXPECT_FALSE(sheet.contains(p)) << p.transpose();
+  }
+}
+
 TEST(Proximity, BadInput) {
   auto expectThrow = [](auto f, const std::string& text) {
     try {

@@ -463,8 +463,10 @@ struct ObjectProximity::Impl {
   mutable BvhSet models;  // FCL's BVHs of the object, each built on first use
   mutable std::once_flag built[3];
   internal::TriangleBvh rays;
+  Eigen::Vector3d lo, hi;  // the vertices' bounding box
 
-  Impl(const TriangleMesh& m, const ProximityOptions& o) : mesh(m), options(o), rays(m) {}
+  Impl(const TriangleMesh& m, const ProximityOptions& o)
+      : mesh(m), options(o), rays(m), lo(m.vertices.rowwise().minCoeff()), hi(m.vertices.rowwise().maxCoeff()) {}
   const fcl::CollisionGeometryd* fclModel(BvType bv) const;
   // FCL's BVH answers this shape's queries (mesh shapes, or the FCL reference asked for).
   bool useFcl(const Shape& shape) const {
@@ -994,12 +996,17 @@ bool ObjectProximity::contains(const Eigen::Vector3d& p_object) const {
   static const Eigen::Vector3d kDirs[3] = {Eigen::Vector3d(0.5377, 0.7131, 0.4497).normalized(),
                                            Eigen::Vector3d(-0.6211, 0.2463, 0.7442).normalized(),
                                            Eigen::Vector3d(0.3119, -0.8627, -0.3981).normalized()};
+  // Outside the bounding box: outside (no ray needed; for an open mesh, whose parity can be
+  // odd from anywhere, also the right answer).
+  if ((p_object.array() < impl_->lo.array()).any() || (p_object.array() > impl_->hi.array()).any())
+    return false;
   int votes = 0;
-  for (const auto& d : kDirs) {
+  for (int k = 0; k < 3; ++k) {
     int crossings = 0;
-    impl_->rays.all(p_object, d, std::numeric_limits<double>::infinity(),
+    impl_->rays.all(p_object, kDirs[k], std::numeric_limits<double>::infinity(),
                     [&](const internal::TriangleBvh::Hit&) { ++crossings; });
     votes += crossings % 2;
+    if (k == 1 && votes != 1) break;  // two votes agree: the third cannot change the majority
   }
   return votes >= 2;
 }

@@ -221,8 +221,9 @@ class ObjectProximity {
   /// when no triangle is that close.
   Eigen::Vector3d meanNormalNear(const Eigen::Vector3d& p_object, double radius) const;
 
-  /// True when the point is inside the closed surface (ray parity along +x, then other axes to
-  /// break ties). Meaningful only for closed meshes.
+  /// True when the point is inside the closed surface: the majority of three ray-parity votes
+  /// along fixed skew directions (the third ray only when the first two disagree); false
+  /// outside the vertices' bounding box. Meaningful only for closed meshes.
   bool contains(const Eigen::Vector3d& p_object) const;
 
   const TriangleMesh& mesh() const;
