@@ -308,16 +308,21 @@ bool convexTouchesTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d
                              separating);
 }
 
-bool SeparatingAxis::separates(const ConvexPolytope& polytope, const Eigen::Vector3d& u,
-                               const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
-                               const Eigen::Vector3d& e2, double s_start, double s_max,
-                               double tolerance) {
+bool SeparatingAxis::refresh(const ConvexPolytope& polytope) {
   if (axis != measured) {  // a new axis (GJK wrote it): the polytope's lowest point along it
     if (axis.isZero(0.0)) return false;
     vertex = polytope.lowest(axis, vertex);
     low = axis.dot(polytope.vertices.col(vertex));
     measured = axis;
   }
+  return !axis.isZero(0.0);
+}
+
+bool SeparatingAxis::separates(const ConvexPolytope& polytope, const Eigen::Vector3d& u,
+                               const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                               const Eigen::Vector3d& e2, double s_start, double s_max,
+                               double tolerance) {
+  if (!refresh(polytope)) return false;
   // h: the support of M = triangle - polytope along the axis; the ray's point s u stays more
   // than tolerance in front of the plane axis . y = h over [s_start, s_max] when it does at
   // both ends (linear in s).

@@ -66,6 +66,8 @@ struct SeparatingAxis {
   int vertex = 0;                                  ///< the polytope's lowest vertex along it
   Eigen::Vector3d measured = Eigen::Vector3d::Zero();  ///< the axis `low` was measured along
   double low = 0.0;                                ///< the polytope's lowest value along it
+  /// Whether there is an axis; `low` (and `vertex`) then measured along it.
+  bool refresh(const ConvexPolytope& polytope);
   /// Whether the plane normal to the axis through the polytope's lowest point, translated by
   /// s u, has the triangle more than `tolerance` behind it for every s in [s_start, s_max]: then
   /// the sweep (held at 0 for a collision test: u = 0) cannot touch it there.

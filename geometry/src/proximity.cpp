@@ -542,8 +542,17 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
   const Eigen::Vector3d c = X_object_shape.translation();
   bool hit = false;
   internal::SeparatingAxis axis;  // convex shapes: the last triangle's separating plane
+  const bool convex = si.type == Shape::Type::Convex;
   impl_->rays.overlapping(
-      [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return placed.boxGap(lo, hi) <= 0; },
+      [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+        if (placed.boxGap(lo, hi) > 0) return false;
+        // A node wholly behind the cached plane (object frame: normal R a, the hull's lowest
+        // value low + R a . c) holds no triangle the hull touches.
+        if (!convex || !axis.refresh(si.polytope)) return true;
+        const Eigen::Vector3d a = X_object_shape.linear() * axis.axis;
+        return a.dot(0.5 * (lo + hi)) + a.cwiseAbs().dot(0.5 * (hi - lo)) + kConvexSweepTolerance >=
+               axis.low + a.dot(c);
+      },
       [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
         if (placed.triangleGap(v0, e1, e2) > 0) return false;
         if (si.type == Shape::Type::Convex) {
