@@ -757,10 +757,38 @@ class SliceLP {
     // A generous cap on pivots per query (Bland's rule after a run of degenerate pivots makes
     // cycling impossible; the cap guards against numerical trouble).
     max_pivots_ = 50 + 4 * (rows_ + cols_);
+    saved_count_ = writes_ = 0;
+    current_ = -1;
   }
 
-  // h_S(d), the maximiser and a key of the optimal basis (order-independent).
+  // h_S(d), the maximiser and a key of the optimal basis (order-independent). The simplex
+  // starts from the optimal tableau of the earlier query whose direction is nearest d (kept for
+  // the last kSaved queries): fewer pivots than from the last one, which a gauge's next
+  // direction (another facet's normal) is often far from.
   SupportPoint<3> operator()(const Vec<3>& d) {
+    if (saved_count_ > 0) {
+      int nearest = current_;
+      double nearest_dot = saved_[static_cast<std::size_t>(current_)].d.dot(d);
+      for (int i = 0; i < saved_count_; ++i)
+        if (const double x = saved_[static_cast<std::size_t>(i)].d.dot(d); x > nearest_dot) nearest = i, nearest_dot = x;
+      if (nearest != current_) {
+        T_ = saved_[static_cast<std::size_t>(nearest)].T;
+        basis_ = saved_[static_cast<std::size_t>(nearest)].basis;
+      }
+    }
+    SupportPoint<3> s = solve(d);
+    current_ = writes_++ % kSaved;  // the oldest slot
+    saved_count_ = std::min(writes_, kSaved);
+    if (saved_.size() < static_cast<std::size_t>(kSaved)) saved_.resize(kSaved);
+    Saved& slot = saved_[static_cast<std::size_t>(current_)];
+    slot.d = d;
+    slot.T = T_;
+    slot.basis = basis_;
+    return s;
+  }
+
+ private:
+  SupportPoint<3> solve(const Vec<3>& d) {
     c_.head(N_).noalias() = (d.transpose() * WR_).transpose();
     const double ctol = 1e-13 * c_.head(N_).cwiseAbs().maxCoeff();
     const int w = cols_ + 1;
@@ -822,6 +850,14 @@ class SliceLP {
 
  private:
   static constexpr double kPivotTol = 1e-9;  // rows have entries of order 1
+  static constexpr int kSaved = 16;
+  struct Saved {
+    Vec<3> d;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> T;
+    std::vector<int> basis;
+  };
+  std::vector<Saved> saved_;
+  int saved_count_ = 0, writes_ = 0, current_ = -1;  // current_: the saved tableau T_ equals
   static constexpr double kTieTol = 1e-15;
 
   // Plain loops over the row-major storage: the rows are short (a few dozen entries), where
