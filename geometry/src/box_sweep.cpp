@@ -8,7 +8,7 @@ namespace graspsynth::geometry::internal {
 
 bool sweepBoxTriangle(const Eigen::Vector3d& h, const Eigen::Vector3d& u,
                       const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
-                      const Eigen::Vector3d& e2, double s_max, double& s) {
+                      const Eigen::Vector3d& e2, double s_max, double& s, bool faces_only) {
   const Eigen::Vector3d v1 = v0 + e1, v2 = v0 + e2;
   double enter = 0.0, leave = s_max;
   // Projections overlap at s iff lo <= s (L . u) <= hi.
@@ -27,6 +27,10 @@ bool sweepBoxTriangle(const Eigen::Vector3d& h, const Eigen::Vector3d& u,
   for (int k = 0; k < 3; ++k)
     if (!overlapOn(Eigen::Vector3d::Unit(k))) return false;
   if (!overlapOn(e1.cross(e2))) return false;
+  if (faces_only) {
+    s = enter;
+    return true;
+  }
   const Eigen::Vector3d edges[3] = {e1, Eigen::Vector3d(e2 - e1), e2};
   for (const Eigen::Vector3d& f : edges) {
     const double f2 = f.squaredNorm();

@@ -17,10 +17,11 @@ namespace graspsynth::geometry::internal {
 /// the triangle normal, the 9 cross products of box axes and triangle edges) separates their
 /// projections. On each axis L the projections overlap for s in an interval (the box's moves by
 /// s * L.u); the boxes touch exactly on the intersection of the 13 intervals, so its lower end is
-/// the time of first contact.
+/// the time of first contact. With `faces_only`, the 4 face axes alone: a lower bound of that
+/// time (and false only when one of them separates), for a filter in front of an exact test.
 bool sweepBoxTriangle(const Eigen::Vector3d& h, const Eigen::Vector3d& u,
                       const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
-                      const Eigen::Vector3d& e2, double s_max, double& s);
+                      const Eigen::Vector3d& e2, double s_max, double& s, bool faces_only = false);
 
 /// Area centroid of the part of the triangle within `margin` (measured along each plane's
 /// normal) of the polytope {x : normals.col(k) . (x - centre) <= offsets[k]} (unit normals):

@@ -863,9 +863,10 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
   const Shape::Impl& si = shape.impl();
   if (si.type == Shape::Type::Box || si.type == Shape::Type::Convex) {
     // Polytopes, exact. Boxes: separating axes per triangle. Convex shapes: per triangle the
-    // sweep of their enclosing box first (it reaches every triangle no later than the shape:
-    // a triangle it misses within the best so far is skipped, and its contact is where the ray
-    // cast starts), then the GJK ray cast.
+    // last separating plane, then the sweep of their enclosing box on its 4 face axes (it
+    // reaches every triangle no later than the shape: a triangle it misses within the best so
+    // far is skipped, and its contact is where the ray cast starts; the 9 edge axes cost more
+    // than the GJK steps they save), then the GJK ray cast.
     const bool box = si.type == Shape::Type::Box;
     const Eigen::Matrix3d R = X_object_shape.linear();
     const Eigen::Matrix3d Rt = R.transpose();
@@ -885,7 +886,7 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
           if (box) return internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t);
           const Eigen::Vector3d a = Rt * (v0 - c), b = Rt * e1, d = Rt * e2;
           if (axis.separates(si.polytope, u_shape, a, b, d, 0.0, best, kConvexSweepTolerance)) return false;
-          if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t))
+          if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t, true))
             return false;
           return internal::sweepConvexTriangle(si.polytope, u_shape, a, b, d, t, best,
                                                kConvexSweepTolerance, t, &axis.axis);
