@@ -308,27 +308,32 @@ bool convexTouchesTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d
                              separating);
 }
 
-bool SeparatingAxis::refresh(const ConvexPolytope& polytope) {
-  if (axis != measured) {  // a new axis (GJK wrote it): the polytope's lowest point along it
-    if (axis.isZero(0.0)) return false;
-    vertex = polytope.lowest(axis, vertex);
-    low = axis.dot(polytope.vertices.col(vertex));
-    measured = axis;
+bool SeparatingAxis::refresh() {
+  if (axis_ != measured_) {  // a new axis (GJK wrote it): the polytope's lowest point along it
+    measured_ = axis_;
+    if (axis_.isZero(0.0)) return false;
+    vertex_ = polytope_.lowest(axis_, vertex_);
+    a_ = R_ * axis_;
+    low_ = axis_.dot(polytope_.vertices.col(vertex_)) + a_.dot(c_);
   }
-  return !axis.isZero(0.0);
+  return !axis_.isZero(0.0);
 }
 
-bool SeparatingAxis::separates(const ConvexPolytope& polytope, const Eigen::Vector3d& u,
-                               const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
-                               const Eigen::Vector3d& e2, double s_start, double s_max,
-                               double tolerance) {
-  if (!refresh(polytope)) return false;
+bool SeparatingAxis::separates(const Eigen::Vector3d& u, const Eigen::Vector3d& v0,
+                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double s_start,
+                               double s_max, double tolerance) {
+  if (!refresh()) return false;
   // h: the support of M = triangle - polytope along the axis; the ray's point s u stays more
   // than tolerance in front of the plane axis . y = h over [s_start, s_max] when it does at
   // both ends (linear in s).
-  const double h = axis.dot(v0) + std::max({0.0, axis.dot(e1), axis.dot(e2)}) - low;
-  const double au = axis.dot(u);
+  const double h = a_.dot(v0) + std::max({0.0, a_.dot(e1), a_.dot(e2)}) - low_;
+  const double au = a_.dot(u);
   return h + tolerance < std::min(s_start * au, s_max * au);
+}
+
+bool SeparatingAxis::separatesBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double tolerance) {
+  if (!refresh()) return false;
+  return a_.dot(0.5 * (lo + hi)) + a_.cwiseAbs().dot(0.5 * (hi - lo)) + tolerance < low_;
 }
 
 }  // namespace graspsynth::geometry::internal

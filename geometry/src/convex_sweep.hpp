@@ -57,23 +57,36 @@ bool convexTouchesTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d
                            Eigen::Vector3d* separating = nullptr);
 
 /// The last separating plane of one query (a collision test or a sweep of one polytope over
-/// many triangles), tried on the next triangle before GJK: the tree visits neighbouring
-/// triangles in turn, and a plane that separates a shape from one surface triangle usually
-/// separates it from the next (a cached separating axis). The test is sound for any axis (a
-/// plane that separates proves it); the cache only makes it likely to succeed. Starts empty.
-struct SeparatingAxis {
-  Eigen::Vector3d axis = Eigen::Vector3d::Zero();  ///< unit, or zero: none yet
-  int vertex = 0;                                  ///< the polytope's lowest vertex along it
-  Eigen::Vector3d measured = Eigen::Vector3d::Zero();  ///< the axis `low` was measured along
-  double low = 0.0;                                ///< the polytope's lowest value along it
-  /// Whether there is an axis; `low` (and `vertex`) then measured along it.
-  bool refresh(const ConvexPolytope& polytope);
-  /// Whether the plane normal to the axis through the polytope's lowest point, translated by
-  /// s u, has the triangle more than `tolerance` behind it for every s in [s_start, s_max]: then
-  /// the sweep (held at 0 for a collision test: u = 0) cannot touch it there.
-  bool separates(const ConvexPolytope& polytope, const Eigen::Vector3d& u, const Eigen::Vector3d& v0,
-                 const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double s_start, double s_max,
-                 double tolerance);
+/// many triangles), tried on the next triangle (and tree node) before GJK: the tree visits
+/// neighbouring triangles in turn, and a plane that separates a shape from one surface triangle
+/// usually separates it from the next (a cached separating axis). The tests are sound for any
+/// axis (a plane that separates proves it); the cache only makes them likely to succeed. The
+/// polytope is placed at x -> R x + c; the tests take object-frame triangles and boxes, so a
+/// triangle the plane rejects costs three dot products. Starts empty.
+class SeparatingAxis {
+ public:
+  SeparatingAxis(const ConvexPolytope& polytope, const Eigen::Matrix3d& R, const Eigen::Vector3d& c)
+      : polytope_(polytope), R_(R), c_(c) {}
+  /// Where GJK writes a new plane's unit normal (polytope frame).
+  Eigen::Vector3d* slot() { return &axis_; }
+  /// Whether the triangle (object frame) lies more than `tolerance` behind the plane through
+  /// the polytope's lowest point along the axis, translated by s u (object frame), for every s
+  /// in [s_start, s_max]: then the sweep (held at 0 for a collision test: u = 0) cannot touch it.
+  bool separates(const Eigen::Vector3d& u, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                 const Eigen::Vector3d& e2, double s_start, double s_max, double tolerance);
+  /// Whether the box [lo, hi] (object frame) lies more than `tolerance` behind the plane.
+  bool separatesBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double tolerance);
+
+ private:
+  bool refresh();  // false when there is no axis; else a_ and low_ measured along it
+  const ConvexPolytope& polytope_;
+  const Eigen::Matrix3d R_;
+  const Eigen::Vector3d c_;
+  Eigen::Vector3d axis_ = Eigen::Vector3d::Zero();      // unit, polytope frame, or zero: none yet
+  Eigen::Vector3d measured_ = Eigen::Vector3d::Zero();  // the axis a_ and low_ belong to
+  Eigen::Vector3d a_ = Eigen::Vector3d::Zero();         // the axis in the object frame
+  double low_ = 0.0;                                    // the placed polytope's lowest a_ . x
+  int vertex_ = 0;                                      // its lowest vertex
 };
 
 /// Distance between the polytope and the closed triangle (0 when they intersect), by GJK with

@@ -541,27 +541,22 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
   const Eigen::Matrix3d Rt = X_object_shape.linear().transpose();
   const Eigen::Vector3d c = X_object_shape.translation();
   bool hit = false;
-  internal::SeparatingAxis axis;  // convex shapes: the last triangle's separating plane
+  // Convex shapes: the last triangle's separating plane (a node wholly behind it holds no
+  // triangle the hull touches).
+  internal::SeparatingAxis axis(si.polytope, X_object_shape.linear(), c);
   const bool convex = si.type == Shape::Type::Convex;
   impl_->rays.overlapping(
       [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-        if (placed.boxGap(lo, hi) > 0) return false;
-        // A node wholly behind the cached plane (object frame: normal R a, the hull's lowest
-        // value low + R a . c) holds no triangle the hull touches.
-        if (!convex || !axis.refresh(si.polytope)) return true;
-        const Eigen::Vector3d a = X_object_shape.linear() * axis.axis;
-        return a.dot(0.5 * (lo + hi)) + a.cwiseAbs().dot(0.5 * (hi - lo)) + kConvexSweepTolerance >=
-               axis.low + a.dot(c);
+        return placed.boxGap(lo, hi) <= 0 && !(convex && axis.separatesBox(lo, hi, kConvexSweepTolerance));
       },
       [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
         if (placed.triangleGap(v0, e1, e2) > 0) return false;
         if (si.type == Shape::Type::Convex) {
           // The GJK of the convex sweep, held at the start (libccd's is several times slower),
           // after the previous triangle's separating plane.
-          const Eigen::Vector3d a = Rt * (v0 - c), b = Rt * e1, d = Rt * e2;
-          if (axis.separates(si.polytope, Eigen::Vector3d::Zero(), a, b, d, 0.0, 0.0, kConvexSweepTolerance))
-            return false;
-          hit = internal::convexTouchesTriangle(si.polytope, a, b, d, kConvexSweepTolerance, &axis.axis);
+          if (axis.separates(Eigen::Vector3d::Zero(), v0, e1, e2, 0.0, 0.0, kConvexSweepTolerance)) return false;
+          hit = internal::convexTouchesTriangle(si.polytope, Rt * (v0 - c), Rt * e1, Rt * e2,
+                                                kConvexSweepTolerance, axis.slot());
           return hit;
         }
         hit = withFclShape(si, [&](const auto& fs) {
@@ -878,18 +873,17 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     const Eigen::Matrix3d Rbt = Rb.transpose();
     const Eigen::Vector3d cb = box ? c : Eigen::Vector3d(c + R * si.box_centre);
     const Eigen::Vector3d u_box = Rbt * u;
-    internal::SeparatingAxis axis;  // convex shapes: the last triangle's separating plane
+    internal::SeparatingAxis axis(si.polytope, R, c);  // convex shapes: the last triangle's separating plane
     const auto hit = impl_->rays.firstSweptBox(
         cb, Rb, h, u, max_distance,
         [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
             double best, double& t) {
           if (box) return internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t);
-          const Eigen::Vector3d a = Rt * (v0 - c), b = Rt * e1, d = Rt * e2;
-          if (axis.separates(si.polytope, u_shape, a, b, d, 0.0, best, kConvexSweepTolerance)) return false;
+          if (axis.separates(u, v0, e1, e2, 0.0, best, kConvexSweepTolerance)) return false;
           if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t, true))
             return false;
-          return internal::sweepConvexTriangle(si.polytope, u_shape, a, b, d, t, best,
-                                               kConvexSweepTolerance, t, &axis.axis);
+          return internal::sweepConvexTriangle(si.polytope, u_shape, Rt * (v0 - c), Rt * e1, Rt * e2,
+                                               t, best, kConvexSweepTolerance, t, axis.slot());
         });
     if (!hit) return std::nullopt;
     SweepHit out;
