@@ -730,6 +730,21 @@ double linfGauge(const WrenchSet& set, const Vec<D>& mask) {
 // entry), one capacity row per contact; then the reduced-cost row. Columns: the lambdas, the
 // capacity slacks, 3 artificials (basic at 0 in the equality rows until a pivot takes them out;
 // never re-entered), the right-hand side.
+// Pivot of a row-major tableau of `n` rows of width w on (r, j). AVX2 where the CPU has it (the
+// same operations, four at a time: results identical to the SSE2 version; no FMA).
+__attribute__((target_clones("avx2", "default")))
+void pivotRows(double* T, int n, int w, int r, int j) {
+  double* pr = T + static_cast<std::ptrdiff_t>(r) * w;
+  const double inv = 1.0 / pr[j];
+  for (int c = 0; c < w; ++c) pr[c] *= inv;
+  for (int k = 0; k < n; ++k) {
+    double* pk = T + static_cast<std::ptrdiff_t>(k) * w;
+    const double f = pk[j];
+    if (k == r || f == 0) continue;
+    for (int c = 0; c < w; ++c) pk[c] -= f * pr[c];
+  }
+}
+
 class SliceLP {
  public:
   void init(const Eigen::Matrix<double, 6, Eigen::Dynamic>& W, const std::vector<int>& begin, bool force) {
@@ -863,16 +878,7 @@ class SliceLP {
   // Plain loops over the row-major storage: the rows are short (a few dozen entries), where
   // Eigen's per-expression set-up cost as much as the arithmetic.
   void pivot(int r, int j) {
-    const int w = cols_ + 1;
-    double* pr = T_.data() + static_cast<std::ptrdiff_t>(r) * w;
-    const double inv = 1.0 / pr[j];
-    for (int c = 0; c < w; ++c) pr[c] *= inv;
-    for (int k = 0; k <= rows_; ++k) {
-      double* pk = T_.data() + static_cast<std::ptrdiff_t>(k) * w;
-      const double f = pk[j];
-      if (k == r || f == 0) continue;
-      for (int c = 0; c < w; ++c) pk[c] -= f * pr[c];
-    }
+    pivotRows(T_.data(), rows_ + 1, cols_ + 1, r, j);
     basis_[r] = j;
   }
 
