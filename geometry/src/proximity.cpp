@@ -1004,10 +1004,15 @@ bool ObjectProximity::contains(const Eigen::Vector3d& p_object) const {
   // odd from anywhere, also the right answer).
   if ((p_object.array() < impl_->lo.array()).any() || (p_object.array() > impl_->hi.array()).any())
     return false;
+  // Each ray along the half of its line that leaves the box sooner (away from the box's
+  // centre): for a closed surface either half has the same parity, and the shorter one meets
+  // fewer tree nodes.
+  const Eigen::Vector3d away = p_object - 0.5 * (impl_->lo + impl_->hi);
   int votes = 0;
   for (int k = 0; k < 3; ++k) {
     int crossings = 0;
-    impl_->rays.all(p_object, kDirs[k], std::numeric_limits<double>::infinity(),
+    const Eigen::Vector3d d = kDirs[k].dot(away) < 0 ? Eigen::Vector3d(-kDirs[k]) : kDirs[k];
+    impl_->rays.all(p_object, d, std::numeric_limits<double>::infinity(),
                     [&](const internal::TriangleBvh::Hit&) { ++crossings; });
     votes += crossings % 2;
     if (k == 1 && votes != 1) break;  // two votes agree: the third cannot change the majority

@@ -222,8 +222,9 @@ class ObjectProximity {
   Eigen::Vector3d meanNormalNear(const Eigen::Vector3d& p_object, double radius) const;
 
   /// True when the point is inside the closed surface: the majority of three ray-parity votes
-  /// along fixed skew directions (the third ray only when the first two disagree); false
-  /// outside the vertices' bounding box. Meaningful only for closed meshes.
+  /// along fixed skew lines, each ray on the side of the point away from the bounding box's
+  /// centre (the third only when the first two disagree); false outside the vertices' bounding
+  /// box. Meaningful only for closed meshes.
   bool contains(const Eigen::Vector3d& p_object) const;
 
   const TriangleMesh& mesh() const;
