@@ -8,6 +8,7 @@
 #include "graspsynth/geometry/mesh.hpp"
 #include "graspsynth/geometry/primitives.hpp"
 #include "graspsynth/geometry/proximity.hpp"
+#include "graspsynth/geometry/sampling.hpp"
 #include "graspsynth/geometry/stable_poses.hpp"
 #include "graspsynth/planner/grasp.hpp"
 #include "graspsynth/planner/hand.hpp"
@@ -540,6 +541,56 @@ TEST(Evaluator, BoxBetweenTheJawsClosedForm) {
                                                wide.mass.max_radius, options);
   EXPECT_EQ(wide_evaluator.evaluate(Eigen::Isometry3d::Identity()).status,
             planner::CandidateStatus::OpenHandCollides);
+}
+
+// The closed hand's object check skips the shapes a translating finger swept (GraspEvaluator::
+// evaluate): they stopped short of their first contact, so each is clear of the object where it
+// ends. Checked with the collision test over random open-hand-free poses at the bundled mug, the
+// built-in jaw (boxes) and the Franka hand (hull proxies and fingertip boxes, when present).
+TEST(Evaluator, SweptShapesEndClearOfTheObject) {
+  const Scene scene(geometry::makeMug());
+  geometry::SamplingOptions so;  // 1500 surface points
+  so.count = 1500;
+  so.seed = 5;
+  const geometry::SurfaceSamples samples = geometry::sampleSurface(scene.mesh, so);
+  std::vector<std::string> hands = {"parallel-jaw"};
+  if (fs::exists(kFrankaUrdf)) hands.push_back(kFranka);
+  for (const std::string& name : hands) {
+    SCOPED_TRACE(name);
+    const Hand hand = planner::loadHand(name);
+    const planner::EvaluatorOptions options;
+    const planner::GraspEvaluator evaluator(hand, scene.object, scene.mass.center_of_mass,
+                                            scene.mass.max_radius, options);
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    int closed_on_two = 0, checked = 0;
+    for (int i = 0; i < samples.points.cols(); ++i) {
+      const Eigen::Vector3d n = samples.normals.col(i);
+      // Approach (TCP z) into the surface, a random turn about it, the TCP 0-2 cm inside.
+      const Eigen::Vector3d z = -n;
+      const Eigen::Vector3d x0 = z.unitOrthogonal();
+      const double a = 2 * M_PI * u01(rng);
+      const Eigen::Vector3d x = std::cos(a) * x0 + std::sin(a) * z.cross(x0);
+      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+      X.linear().col(0) = x;
+      X.linear().col(1) = z.cross(x);
+      X.linear().col(2) = z;
+      X.translation() = samples.points.col(i) + 0.02 * u01(rng) * z;
+      if (evaluator.collides(X, hand.openJoints())) continue;
+      const planner::ClosedHand closed = evaluator.close(X);
+      int hits = 0;
+      for (const planner::SweptShape& w : closed.swept) {
+        const planner::LinkShape& s = hand.links()[w.link].search_shapes[w.shape];
+        const Eigen::Isometry3d Xs = closed.X_object_tcp * closed.X_tcp_link[w.link] * s.X_link_shape;
+        EXPECT_FALSE(scene.object.collides(s.shape, Xs)) << i << " " << hand.links()[w.link].name;
+        hits += w.hit.has_value();
+        ++checked;
+      }
+      closed_on_two += hits >= 2;
+    }
+    EXPECT_GT(closed_on_two, 80);  // measured: jaw 138 (276 shapes), Franka 206 (824)
+    EXPECT_GT(checked, 200);
+  }
 }
 
 // The contact normal at an edge of the mesh is the finger's surface normal, not one of the

@@ -464,11 +464,18 @@ bool GraspEvaluator::planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_l
 // when they alone cost the candidate.
 GraspEvaluator::Hit GraspEvaluator::hit(const Eigen::Isometry3d& X_object_tcp,
                                         const Eigen::Ref<const Eigen::VectorXd>& q,
-                                        bool with_obstacles) const {
+                                        bool with_obstacles, const std::vector<SweptShape>* swept) const {
   const auto X = hand_.linkPoses(q);
-  for (size_t l = 0; l < hand_.links().size(); ++l)
-    for (const LinkShape& s : shapesOf(l))
-      if (object_.collides(s.shape, X_object_tcp * X[l] * s.X_link_shape)) return Hit::Object;
+  for (size_t l = 0; l < hand_.links().size(); ++l) {
+    const std::vector<LinkShape>& shapes = shapesOf(l);
+    for (size_t k = 0; k < shapes.size(); ++k) {
+      if (swept && std::any_of(swept->begin(), swept->end(), [&](const SweptShape& w) {
+            return w.link == static_cast<int>(l) && w.shape == static_cast<int>(k);
+          }))
+        continue;
+      if (object_.collides(shapes[k].shape, X_object_tcp * X[l] * shapes[k].X_link_shape)) return Hit::Object;
+    }
+  }
   if (planeViolated(X, X_object_tcp)) return Hit::Plane;
   if (with_obstacles && obstacles_)
     for (size_t l = 0; l < hand_.links().size(); ++l)
@@ -779,7 +786,9 @@ GraspCandidate GraspEvaluator::evaluate(const Eigen::Isometry3d& X_object_tcp_in
     cand.status = CandidateStatus::TooFewContacts;
     return cand;
   }
-  if (const Hit h = hit(X_object_tcp, cand.grasp_joints); h != Hit::None) {
+  // The swept shapes stopped short of their first contact: only the others are checked against
+  // the object (the palm moved if the hand re-centred).
+  if (const Hit h = hit(X_object_tcp, cand.grasp_joints, true, &closed.swept); h != Hit::None) {
     cand.status = h == Hit::Object  ? CandidateStatus::GraspCollides
                   : h == Hit::Plane ? CandidateStatus::PlaneCollides
                                     : CandidateStatus::GraspHitsObstacle;

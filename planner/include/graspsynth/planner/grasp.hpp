@@ -206,8 +206,10 @@ class GraspEvaluator {
   /// What the hand at X_object_tcp with actuated values q hits first of: the object, the support
   /// half-space (beyond penetration_tolerance), the obstacles (when `with_obstacles`).
   enum class Hit { None, Object, Plane, Obstacle };
+  /// `swept` (may be null): shapes a closing swept to their pose at q (ClosedHand::swept),
+  /// clear of the object by the exact sweep, whose object check is skipped.
   Hit hit(const Eigen::Isometry3d& X_object_tcp, const Eigen::Ref<const Eigen::VectorXd>& q,
-          bool with_obstacles = true) const;
+          bool with_obstacles = true, const std::vector<SweptShape>* swept = nullptr) const;
   /// hit() != None.
   bool collides(const Eigen::Isometry3d& X_object_tcp, const Eigen::Ref<const Eigen::VectorXd>& q) const;
   /// True when the hand touches an obstacle (false without obstacles).
