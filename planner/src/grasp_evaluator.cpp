@@ -563,7 +563,8 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
       // half the stop distance. A shape's sweep only needs to reach the stop so far plus what
       // still matters (half the stop distance, the contact tolerance): a contact beyond lowers
       // no stop and is no contact after it, so it counts as none. Boxes and round shapes first:
-      // their exact sweeps are cheap and bound the hulls' and meshes'.
+      // their sweeps (separating axes, closed-form distances) are cheap and bound the hulls'
+      // and meshes'.
       X = hand_.linkPosesFromJoints(v);
       const size_t first = swept.size();
       double t_stop = 1.0;

@@ -875,8 +875,8 @@ class SliceLP {
   int saved_count_ = 0, writes_ = 0, current_ = -1;  // current_: the saved tableau T_ equals
   static constexpr double kTieTol = 1e-15;
 
-  // Plain loops over the row-major storage: the rows are short (a few dozen entries), where
-  // Eigen's per-expression set-up cost as much as the arithmetic.
+  // pivotRows: plain loops over the row-major storage (the rows are short, a few dozen
+  // entries, where Eigen's per-expression set-up cost as much as the arithmetic).
   void pivot(int r, int j) {
     pivotRows(T_.data(), rows_ + 1, cols_ + 1, r, j);
     basis_[r] = j;

@@ -221,7 +221,9 @@ class GraspEvaluator {
   /// Full evaluation of a grasp pose (hand open there, then closed): close, readContacts, the
   /// closed-hand collision checks, score. check_open_hand = false skips the open-hand
   /// collision test when the caller (the OMPL validity checker) did it (obstacles included,
-  /// unless the hand recentres(): then the open hand is checked against them at the closed pose).
+  /// unless the hand recentres(): then the open hand is checked against them at the closed pose);
+  /// the closed-hand check relies on it for the shapes the closing swept (clear at the start,
+  /// clear along the sweep).
   GraspCandidate evaluate(const Eigen::Isometry3d& X_object_tcp, bool check_open_hand = true,
                           const ScoringOverrides* overrides = nullptr) const;
 
