@@ -320,15 +320,14 @@ bool SeparatingAxis::refresh() {
 }
 
 bool SeparatingAxis::separates(const Eigen::Vector3d& u, const Eigen::Vector3d& v0,
-                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double s_start,
-                               double s_max, double tolerance) {
+                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2, double s_max,
+                               double tolerance) {
   if (!refresh()) return false;
   // h: the support of M = triangle - polytope along the axis; the ray's point s u stays more
-  // than tolerance in front of the plane axis . y = h over [s_start, s_max] when it does at
-  // both ends (linear in s).
+  // than tolerance in front of the plane axis . y = h over [0, s_max] when it does at both
+  // ends (linear in s).
   const double h = a_.dot(v0) + std::max({0.0, a_.dot(e1), a_.dot(e2)}) - low_;
-  const double au = a_.dot(u);
-  return h + tolerance < std::min(s_start * au, s_max * au);
+  return h + tolerance < std::min(0.0, s_max * a_.dot(u));
 }
 
 bool SeparatingAxis::separatesBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double tolerance) {

@@ -71,9 +71,9 @@ class SeparatingAxis {
   Eigen::Vector3d* slot() { return &axis_; }
   /// Whether the triangle (object frame) lies more than `tolerance` behind the plane through
   /// the polytope's lowest point along the axis, translated by s u (object frame), for every s
-  /// in [s_start, s_max]: then the sweep (held at 0 for a collision test: u = 0) cannot touch it.
+  /// in [0, s_max]: then the sweep (held at 0 for a collision test: u = 0) cannot touch it.
   bool separates(const Eigen::Vector3d& u, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
-                 const Eigen::Vector3d& e2, double s_start, double s_max, double tolerance);
+                 const Eigen::Vector3d& e2, double s_max, double tolerance);
   /// Whether the box [lo, hi] (object frame) lies more than `tolerance` behind the plane.
   bool separatesBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double tolerance);
 

@@ -465,8 +465,9 @@ struct ObjectProximity::Impl {
   internal::TriangleBvh rays;
   Eigen::Vector3d lo, hi;  // the vertices' bounding box
 
-  Impl(const TriangleMesh& m, const ProximityOptions& o)
-      : mesh(m), options(o), rays(m), lo(m.vertices.rowwise().minCoeff()), hi(m.vertices.rowwise().maxCoeff()) {}
+  Impl(const TriangleMesh& m, const ProximityOptions& o) : mesh(m), options(o), rays(m) {
+    std::tie(lo, hi) = boundingBox(m);
+  }
   const fcl::CollisionGeometryd* fclModel(BvType bv) const;
   // FCL's BVH answers this shape's queries (mesh shapes, or the FCL reference asked for).
   bool useFcl(const Shape& shape) const {
@@ -551,10 +552,10 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
       },
       [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
         if (placed.triangleGap(v0, e1, e2) > 0) return false;
-        if (si.type == Shape::Type::Convex) {
+        if (convex) {
           // The GJK of the convex sweep, held at the start (libccd's is several times slower),
           // after the previous triangle's separating plane.
-          if (axis.separates(Eigen::Vector3d::Zero(), v0, e1, e2, 0.0, 0.0, kConvexSweepTolerance)) return false;
+          if (axis.separates(Eigen::Vector3d::Zero(), v0, e1, e2, 0.0, kConvexSweepTolerance)) return false;
           hit = internal::convexTouchesTriangle(si.polytope, Rt * (v0 - c), Rt * e1, Rt * e2,
                                                 kConvexSweepTolerance, axis.slot());
           return hit;
@@ -879,7 +880,7 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
         [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
             double best, double& t) {
           if (box) return internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t);
-          if (axis.separates(u, v0, e1, e2, 0.0, best, kConvexSweepTolerance)) return false;
+          if (axis.separates(u, v0, e1, e2, best, kConvexSweepTolerance)) return false;
           if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t, true))
             return false;
           return internal::sweepConvexTriangle(si.polytope, u_shape, Rt * (v0 - c), Rt * e1, Rt * e2,

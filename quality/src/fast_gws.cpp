@@ -772,6 +772,7 @@ class SliceLP {
     // A generous cap on pivots per query (Bland's rule after a run of degenerate pivots makes
     // cycling impossible; the cap guards against numerical trouble).
     max_pivots_ = 50 + 4 * (rows_ + cols_);
+    saved_.resize(kSaved);
     saved_count_ = writes_ = 0;
     current_ = -1;
   }
@@ -794,7 +795,6 @@ class SliceLP {
     SupportPoint<3> s = solve(d);
     current_ = writes_++ % kSaved;  // the oldest slot
     saved_count_ = std::min(writes_, kSaved);
-    if (saved_.size() < static_cast<std::size_t>(kSaved)) saved_.resize(kSaved);
     Saved& slot = saved_[static_cast<std::size_t>(current_)];
     slot.d = d;
     slot.T = T_;
