@@ -543,6 +543,64 @@ TEST(Evaluator, BoxBetweenTheJawsClosedForm) {
             planner::CandidateStatus::OpenHandCollides);
 }
 
+// Contacts merge per rigid body: a pad fixed to a finger (a URDF fixed joint, as the Franka
+// hand's fingertip boxes) that touches where the finger does is the same contact, not a second
+// one with its own grip force. The built-in jaw with a copy of each finger's box as a fixed pad
+// link: the same two contacts (on the fingers, first in link order) and the same scores as the
+// jaw; pads at the finger tips, 2 cm from the fingers' patch centres: four contacts.
+TEST(Evaluator, ContactsMergePerRigidBody) {
+  const Hand jaw = planner::loadHand("parallel-jaw");
+  auto withPads = [](const std::string& name, const std::string& origin_z, const std::string& length) {
+    std::string urdf = planner::builtinHandUrdf("parallel-jaw");
+    std::string pads;
+    for (const std::string side : {"left", "right"})
+      pads += "<link name='" + side + "_pad'><collision><origin xyz='0 " + (side == "left" ? "0.006 " : "-0.006 ") +
+              origin_z + "'/><geometry><box size='0.02 0.012 " + length + "'/></geometry></collision></link>"
+              "<joint name='" + side + "_pad_joint' type='fixed'><parent link='" + side + "_finger'/><child link='" +
+              side + "_pad'/></joint>";
+    urdf.insert(urdf.rfind("</robot>"), pads);
+    const nlohmann::json config = {
+        {"urdf", writeText(name + ".urdf", urdf)}, {"root_link", "palm"}, {"tcp_link", "tcp"},
+        {"approach_axis", {0, 0, 1}}, {"closing_axis", {0, 1, 0}},
+        {"actuated_joints", {{{"name", "left_finger_joint"}, {"open", 0.04}, {"closed", 0.0}}}},
+        {"contact_links", {"left_finger", "right_finger", "left_pad", "right_pad"}},
+        {"mu", 0.5}, {"max_width", 0.08}, {"contact_model", "soft"}, {"torsional_friction", 0.0025},
+        {"grip_force", 70}, {"antipodal", true}};
+    return planner::loadHand(writeText(name + ".json", config.dump()));
+  };
+  const Hand coincident = withPads("pads_on_fingers", "0.025", "0.05");
+  const Hand at_tips = withPads("pads_at_tips", "0.045", "0.01");
+  const Scene scene(geometry::makeBox({0.06, 0.04, 0.06}));
+  const planner::EvaluatorOptions options;
+  auto evaluator = [&](const Hand& hand) {
+    return planner::GraspEvaluator(hand, scene.object, scene.mass.center_of_mass, scene.mass.max_radius, options);
+  };
+  const planner::GraspEvaluator plain = evaluator(jaw), merged = evaluator(coincident), apart = evaluator(at_tips);
+  for (const double dy : {0.0, 0.005, -0.012}) {
+    SCOPED_TRACE(dy);
+    const Eigen::Isometry3d X_object_tcp(Eigen::Translation3d(0, -dy, 0));
+    const planner::GraspCandidate a = plain.evaluate(X_object_tcp), b = merged.evaluate(X_object_tcp);
+    ASSERT_EQ(a.status, planner::CandidateStatus::ForceClosure);
+    ASSERT_EQ(b.status, planner::CandidateStatus::ForceClosure);
+    ASSERT_EQ(b.contacts.size(), 2u);
+    for (size_t i = 0; i < 2; ++i) {
+      EXPECT_EQ(b.contacts[i].link, a.contacts[i].link);
+      EXPECT_TRUE(b.contacts[i].point.isApprox(a.contacts[i].point, 1e-12)) << b.contacts[i].point.transpose();
+    }
+    EXPECT_EQ(b.score, a.score);
+    const auto scored_a = plain.score(a.contacts, quality::kGravityResistance);
+    const auto scored_b = merged.score(b.contacts, quality::kGravityResistance);
+    ASSERT_TRUE(scored_a && scored_b);
+    EXPECT_EQ(scored_b->gravity_resistance, scored_a->gravity_resistance);
+    // Tip pads touch 2 cm from the fingers' patch centres (z = -1 cm and +1 cm): four contacts.
+    const planner::GraspCandidate c = apart.evaluate(X_object_tcp);
+    ASSERT_EQ(c.contacts.size(), 4u);
+    std::set<std::string> links;
+    for (const planner::GraspContact& k : c.contacts) links.insert(k.link);
+    EXPECT_EQ(links, (std::set<std::string>{"left_finger", "right_finger", "left_pad", "right_pad"}));
+  }
+}
+
 // The closed hand's object check skips the shapes a translating finger swept (GraspEvaluator::
 // evaluate): they stopped short of their first contact, so each is clear of the object where it
 // ends. Checked with the collision test over random open-hand-free poses at the bundled mug, the

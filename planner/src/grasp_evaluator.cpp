@@ -321,6 +321,13 @@ GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity
       wrench_options_(wrenchOptionsFor(com, max_radius, options.cone_edges)) {
   validate(options);
   const auto& joints = hand.joints();
+  body_.resize(hand.links().size());
+  for (size_t l = 0; l < body_.size(); ++l) {
+    int b = static_cast<int>(l);
+    while (b > 0 && joints[hand.links()[b].parent_joint].type == HandJoint::Type::Fixed)
+      b = joints[hand.links()[b].parent_joint].parent_link;
+    body_[l] = b;
+  }
   const Eigen::VectorXd v_open = hand.jointValues(hand.openJoints());
   const Eigen::VectorXd v_closed = hand.jointValues(hand.closedJoints());
   for (int a = 0; a < hand.dof(); ++a) {
@@ -687,10 +694,10 @@ std::vector<GraspContact> GraspEvaluator::readContacts(const ClosedHand& closed)
   const std::vector<double>& link_gap = closed.link_gap;
   // Contacts: every contact-link shape within contact_tolerance of the surface (for translating
   // fingers: along their sweep, where the closing pressed them).
+  std::vector<int> body_of;  // per contact: the rigid body it is on (body_)
   for (size_t l = 0; l < hand_.links().size(); ++l) {
     const HandLink& link = hand_.links()[l];
     if (!link.contact || link_gap[l] > options_.contact_tolerance) continue;
-    std::vector<GraspContact> mine;
     const std::vector<LinkShape>& shapes = shapesOf(l);
     for (size_t k = 0; k < shapes.size(); ++k) {
       const LinkShape& s = shapes[k];
@@ -746,12 +753,16 @@ std::vector<GraspContact> GraspEvaluator::readContacts(const ClosedHand& closed)
           }
         }
       }
+      // One rigid body (a link and the links fixed to it, e.g. a finger and its pad) touching
+      // at one place is one contact, whichever of its shapes reported it.
       bool merged = false;
-      for (const GraspContact& o : mine)
-        merged = merged || (o.point - c.point).norm() < options_.merge_distance;
-      if (!merged) mine.push_back(c);
+      for (size_t i = 0; i < contacts.size() && !merged; ++i)
+        merged = body_of[i] == body_[l] && (contacts[i].point - c.point).norm() < options_.merge_distance;
+      if (!merged) {
+        contacts.push_back(std::move(c));
+        body_of.push_back(body_[l]);
+      }
     }
-    contacts.insert(contacts.end(), mine.begin(), mine.end());
   }
   return contacts;
 }

@@ -63,7 +63,7 @@ struct EvaluatorOptions {
   double stop_distance = 3.0e-4;      ///< closing stops once a finger is this close [m]
   double penetration_tolerance = 1.0e-3;  ///< allowed hand-plane overlap [m]
   int max_closing_steps = 40;
-  double merge_distance = 2.0e-3;     ///< contacts of one link closer than this are merged [m]
+  double merge_distance = 2.0e-3;     ///< contacts of one rigid body (a link and the links fixed to it) closer than this are merged [m]
   int cone_edges = 8;
   unsigned metrics = quality::kForceClosure | quality::kEpsilonL1;  ///< during the search
   quality::Metric score_metric = quality::kEpsilonL1;
@@ -298,6 +298,9 @@ class GraspEvaluator {
   EvaluatorOptions options_;
   quality::WrenchOptions wrench_options_;
   std::vector<Mover> movers_;
+  // Per link: the rigid body it belongs to, the nearest link up the tree (itself included) whose
+  // parent joint moves (0, the root, when none does). Contacts merge per body.
+  std::vector<int> body_;
   // Opposed prismatic pairs (parallel jaws with a mimic finger): re-centred after closing.
   struct Pair { int mover_a, mover_b, actuated, joint_a, joint_b; Eigen::Vector3d axis_tcp; };
   std::vector<Pair> pairs_;
