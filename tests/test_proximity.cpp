@@ -679,8 +679,9 @@ g::TriangleMesh gridPlane(int n, double h, double bump, std::mt19937_64& rng) {
 // equals, bit for bit, the minimum of (distance, index) over one-triangle objects, on a grid
 // with coplanar faces (a pad flat on them meets many at once: ties) and on the mug; the boxes and
 // hulls tilted at random or (every third) square to the grid, the directions random downwards.
+// The same with a hint triangle tested first (sweep's `hint`), whichever.
 TEST(Proximity, SweepIsTheEarliestTriangleLowestIndexOnTies) {
-  std::mt19937_64 rng(51);
+  std::mt19937_64 rng(51), hint_rng(52);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::normal_distribution<double> n01(0.0, 1.0);
   int hits = 0, ties = 0;
@@ -718,6 +719,15 @@ TEST(Proximity, SweepIsTheEarliestTriangleLowestIndexOnTies) {
         at_best += h->distance == brute->first;
       }
       ASSERT_EQ(hit.has_value(), brute.has_value()) << q;
+      // A hint (the answer, a random triangle, none, out of range) changes nothing, bit for bit.
+      for (const int hint : {brute ? brute->second : 0, static_cast<int>(hint_rng() % single.size()), -5, 1 << 30}) {
+        const auto hinted = object.sweep(shape, X, d, max_distance, hint);
+        ASSERT_EQ(hinted.has_value(), hit.has_value()) << q << " hint " << hint;
+        if (!hit) continue;
+        ASSERT_EQ(hinted->distance, hit->distance) << q << " hint " << hint;
+        ASSERT_EQ(hinted->triangle, hit->triangle) << q << " hint " << hint;
+        ASSERT_TRUE(hinted->p_object_contact == hit->p_object_contact) << q << " hint " << hint;
+      }
       if (!hit) continue;
       ++hits;
       ties += at_best > 1;

@@ -849,7 +849,7 @@ double ObjectProximity::distanceLowerBound(const Shape& shape,
 std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
                                                const Eigen::Isometry3d& X_object_shape,
                                                const Eigen::Vector3d& direction_object,
-                                               double max_distance) const {
+                                               double max_distance, int hint) const {
   const double len = direction_object.norm();
   if (!(len > 0.0) || !std::isfinite(len) || !X_object_shape.matrix().allFinite() ||
       std::isnan(max_distance) || max_distance < 0)
@@ -876,7 +876,7 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     const Eigen::Vector3d u_box = Rbt * u;
     internal::SeparatingAxis axis(si.polytope, R, c);  // convex shapes: the last triangle's separating plane
     const auto hit = impl_->rays.firstSweptBox(
-        cb, Rb, h, u, max_distance,
+        cb, Rb, h, u, max_distance, hint,
         [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
             double best, double& t) {
           if (box) return internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t);
@@ -916,7 +916,6 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
   // A grazing motion that has not come within the tolerance after 200 steps stops where it is.
   Eigen::Isometry3d X = X_object_shape;
   double s = 0.0;
-  int hint = -1;
   for (int it = 0;; ++it) {
     X.translation() = X_object_shape.translation() + s * u;
     const double bound = distanceLowerBound(shape, X, std::numeric_limits<double>::infinity(), nullptr, &hint);

@@ -44,12 +44,15 @@ class TriangleBvh {
   /// `half`): a node is entered no sooner than both its box grown by the oriented box's
   /// axis-aligned one and, along each of the box's own axes, the slab of the node's projection
   /// widened by the box's, are reached (separating axes: exact bounds, tighter for a tilted box).
+  /// `first`: a triangle index tested before the search (-1 or out of range: none), where a
+  /// hit near the first (e.g. where a shape moving with this one touched) lets the search prune
+  /// from its start; the result does not depend on it.
   template <class Leaf>
   std::optional<std::pair<double, int>> firstSweptBox(const Eigen::Vector3d& origin,
                                                       const Eigen::Matrix3d& axes,
                                                       const Eigen::Vector3d& half,
                                                       const Eigen::Vector3d& direction, double t_max,
-                                                      Leaf&& leaf) const;
+                                                      int first, Leaf&& leaf) const;
 
   /// Distance from the segment p0-p1 to the nearest triangle (0 when one intersects it), or
   /// `cap` when every triangle is at least that far (the search prunes beyond it). When the
@@ -135,7 +138,8 @@ class TriangleBvh {
   // The first-hit search behind firstSwept*: node_bound(node) the earliest t a node can be
   // reached (infinity: never), leaf as theirs.
   template <class NodeBound, class Leaf>
-  std::optional<std::pair<double, int>> firstBy(double t_max, NodeBound&& node_bound, Leaf&& leaf) const;
+  std::optional<std::pair<double, int>> firstBy(double t_max, NodeBound&& node_bound, Leaf&& leaf,
+                                                int first = -1) const;
   bool rayBox(const Node& node, const Eigen::Vector3d& origin, const Eigen::Vector3d& inv_dir,
               const Eigen::Vector3d& grow, double t_max, double& t_enter) const;
 
@@ -278,7 +282,7 @@ std::optional<std::pair<double, int>> TriangleBvh::firstSweptBox(const Eigen::Ve
                                                                  const Eigen::Matrix3d& axes,
                                                                  const Eigen::Vector3d& half,
                                                                  const Eigen::Vector3d& direction,
-                                                                 double t_max, Leaf&& leaf) const {
+                                                                 double t_max, int first, Leaf&& leaf) const {
   const Eigen::Vector3d inv = direction.cwiseInverse();
   const Eigen::Matrix3d At = axes.transpose(), abs_At = At.cwiseAbs();
   const Eigen::Vector3d grow = axes.cwiseAbs() * half;
@@ -311,28 +315,31 @@ std::optional<std::pair<double, int>> TriangleBvh::firstSweptBox(const Eigen::Ve
         // not be pruned by a bound a few ulps above t (ties go to the lowest index).
         return t0 - 1e-12 * (1.0 + t0);
       },
-      leaf);
+      leaf, first);
 }
 
 template <class NodeBound, class Leaf>
 std::optional<std::pair<double, int>> TriangleBvh::firstBy(double t_max, NodeBound&& node_bound,
-                                                           Leaf&& leaf) const {
+                                                           Leaf&& leaf, int first) const {
   std::optional<std::pair<double, int>> best;
   double best_t = t_max;
-  nearestFirst(
-      best_t, -std::numeric_limits<double>::infinity(), node_bound,
-      [&](int s) {
-        const Tri& tri = tris_[static_cast<std::size_t>(s)];
-        const int triangle = order_[static_cast<std::size_t>(s)];
-        double t;
-        // Equal times (a flat pad meeting coplanar triangles at once): the lowest index, so the
-        // triangle reported does not depend on the order the tree is visited in.
-        if (leaf(triangle, tri.v0, tri.e1, tri.e2, best_t, t) &&
-            (t < best_t || (t == best_t && (!best || triangle < best->second)))) {
-          best_t = t;
-          best = std::make_pair(t, triangle);
-        }
-      });
+  auto test = [&](int s) {
+    const Tri& tri = tris_[static_cast<std::size_t>(s)];
+    const int triangle = order_[static_cast<std::size_t>(s)];
+    double t;
+    // Equal times (a flat pad meeting coplanar triangles at once): the lowest index, so the
+    // triangle reported does not depend on the order the tree is visited in.
+    if (leaf(triangle, tri.v0, tri.e1, tri.e2, best_t, t) &&
+        (t < best_t || (t == best_t && (!best || triangle < best->second)))) {
+      best_t = t;
+      best = std::make_pair(t, triangle);
+    }
+  };
+  const int first_slot = first >= 0 && first < triangleCount() ? slotOf(first) : -1;
+  if (first_slot >= 0) test(first_slot);
+  nearestFirst(best_t, -std::numeric_limits<double>::infinity(), node_bound, [&](int s) {
+    if (s != first_slot) test(s);
+  });
   return best;
 }
 

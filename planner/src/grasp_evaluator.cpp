@@ -575,6 +575,7 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
       X = hand_.linkPosesFromJoints(v);
       const size_t first = swept.size();
       double t_stop = 1.0;
+      int first_triangle = -1;  // where the mover's earliest contact so far is: its other shapes test it first
       const double reach = std::max(0.5 * options_.stop_distance, options_.contact_tolerance) + 1e-9;
       for (const bool cheap : {true, false})
         for (size_t i = 0; i < m.links.size(); ++i) {
@@ -588,9 +589,12 @@ ClosedHand GraspEvaluator::close(const Eigen::Isometry3d& X_object_tcp_open) con
             if (cheap != (type != geometry::Shape::Type::Convex && type != geometry::Shape::Type::Mesh)) continue;
             const Eigen::Isometry3d Xs = X_object_tcp * X[l] * shapes[k].X_link_shape;
             const double limit = std::min(len, std::clamp(t_stop, 0.0, 1.0) * len + reach);
-            const auto hit = object_.sweep(shapes[k].shape, Xs, w, limit);
+            const auto hit = object_.sweep(shapes[k].shape, Xs, w, limit, first_triangle);
             swept.push_back(SweptShape{l, static_cast<int>(k), w / len, len, hit, 0.0});
-            if (hit) t_stop = std::min(t_stop, (hit->distance - 0.5 * options_.stop_distance) / len);
+            if (hit && (hit->distance - 0.5 * options_.stop_distance) / len < t_stop) {
+              t_stop = (hit->distance - 0.5 * options_.stop_distance) / len;
+              first_triangle = hit->triangle;
+            }
           }
         }
       const double t = std::clamp(t_stop, 0.0, 1.0);

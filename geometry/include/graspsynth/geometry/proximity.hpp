@@ -204,10 +204,12 @@ class ObjectProximity {
   /// advancement on distance() and report the first s found at which the shape is within
   /// kSweepTolerance of the surface (its nearest point as contact); FCL's GJK distance of
   /// capsule shapes runs up to ~3e-5 m long, so such a stop may overlap the surface by that
-  /// much.
+  /// much. `hint`: a triangle index (-1: none) near where the shape may touch first, e.g. where
+  /// another shape moving with it touched: tested first, it lets the search prune from its
+  /// start; the result does not depend on it.
   std::optional<SweepHit> sweep(const Shape& shape, const Eigen::Isometry3d& X_object_shape,
                                 const Eigen::Vector3d& direction_object,
-                                double max_distance) const;
+                                double max_distance, int hint = -1) const;
 
   /// First surface hit of the ray p_object_origin + s * direction_object, 0 <= s <= max_distance
   /// (direction need not be unit; s is measured in metres along the unit direction). Hits from
