@@ -546,27 +546,35 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
   // triangle the hull touches).
   internal::SeparatingAxis axis(si.polytope, X_object_shape.linear(), c);
   const bool convex = si.type == Shape::Type::Convex;
-  impl_->rays.overlapping(
+  // The nodes the shape's box overlaps most first (where a touching triangle is likeliest: a
+  // collision is found after fewer narrow-phase tests); `open` drops to -inf at a hit, which
+  // ends the search.
+  double open = 0.0;
+  impl_->rays.nearest(
+      open, -std::numeric_limits<double>::infinity(),
       [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-        return placed.boxGap(lo, hi) <= 0 && !(convex && axis.separatesBox(lo, hi, kConvexSweepTolerance));
+        const double gap = placed.boxGap(lo, hi);
+        return gap <= 0 && !(convex && axis.separatesBox(lo, hi, kConvexSweepTolerance))
+                   ? gap
+                   : std::numeric_limits<double>::infinity();
       },
       [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
-        if (placed.triangleGap(v0, e1, e2) > 0) return false;
+        if (hit || placed.triangleGap(v0, e1, e2) > 0) return;
         if (convex) {
           // The GJK of the convex sweep, held at the start (libccd's is several times slower),
           // after the previous triangle's separating plane.
-          if (axis.separates(Eigen::Vector3d::Zero(), v0, e1, e2, 0.0, kConvexSweepTolerance)) return false;
+          if (axis.separates(Eigen::Vector3d::Zero(), v0, e1, e2, 0.0, kConvexSweepTolerance)) return;
           hit = internal::convexTouchesTriangle(si.polytope, Rt * (v0 - c), Rt * e1, Rt * e2,
                                                 kConvexSweepTolerance, axis.slot());
-          return hit;
+        } else {
+          hit = withFclShape(si, [&](const auto& fs) {
+            return solver.shapeTriangleIntersect(fs, X_object_shape, vertex(impl_->mesh, t, 0),
+                                                 vertex(impl_->mesh, t, 1), vertex(impl_->mesh, t, 2),
+                                                 fcl::Transform3d::Identity(), nullptr, nullptr,
+                                                 nullptr);
+          });
         }
-        hit = withFclShape(si, [&](const auto& fs) {
-          return solver.shapeTriangleIntersect(fs, X_object_shape, vertex(impl_->mesh, t, 0),
-                                               vertex(impl_->mesh, t, 1), vertex(impl_->mesh, t, 2),
-                                               fcl::Transform3d::Identity(), nullptr, nullptr,
-                                               nullptr);
-        });
-        return hit;
+        if (hit) open = -std::numeric_limits<double>::infinity();
       });
   return hit;
 }
