@@ -601,6 +601,62 @@ TEST(Evaluator, ContactsMergePerRigidBody) {
   }
 }
 
+// reject_inside: a hand shape wholly inside a closed object touches no triangle, so the closed
+// hand's collision check passes; the point tested inside each shape catches it. A jaw whose palm
+// (a 6 x 20 x 4 cm box, 1 cm below the fingers) sits wholly inside a slab under a 6 x 4 x 6 cm box
+// the fingers close on: GraspCollides with reject_inside, force closure without. One point per
+// rigid body where a shape holds the others' (pads fixed inside the fingers' boxes: 3 points for
+// 5 shapes), one per shape where it does not (pads beyond the finger tips: 5).
+TEST(Evaluator, RejectInsideOnePointPerCoveredShape) {
+  auto hand = [](const std::string& name, const std::string& pad_z) {
+    std::string pads;
+    for (const std::string side : {"left", "right"})
+      pads += "<link name='" + side + "_pad'><collision><origin xyz='0 " + (side == "left" ? "0.006 " : "-0.006 ") +
+              pad_z + "'/><geometry><box size='0.02 0.012 0.01'/></geometry></collision></link>"
+              "<joint name='" + side + "_pad_joint' type='fixed'><parent link='" + side + "_finger'/><child link='" +
+              side + "_pad'/></joint>";
+    const std::string urdf =
+        "<robot name='r'><link name='palm'><collision><origin xyz='0 0 0.025'/><geometry><box size='0.06 0.2 0.04'/></geometry></collision></link>"
+        "<link name='left_finger'><collision><origin xyz='0 0.006 0.025'/><geometry><box size='0.02 0.012 0.05'/></geometry></collision></link>"
+        "<link name='right_finger'><collision><origin xyz='0 -0.006 0.025'/><geometry><box size='0.02 0.012 0.05'/></geometry></collision></link>"
+        "<link name='tcp'/>"
+        "<joint name='lj' type='prismatic'><parent link='palm'/><child link='left_finger'/><origin xyz='0 0 0.06'/><axis xyz='0 1 0'/>"
+        "<limit lower='0' upper='0.04' effort='1' velocity='1'/></joint>"
+        "<joint name='rj' type='prismatic'><parent link='palm'/><child link='right_finger'/><origin xyz='0 0 0.06'/><axis xyz='0 -1 0'/>"
+        "<limit lower='0' upper='0.04' effort='1' velocity='1'/><mimic joint='lj'/></joint>"
+        "<joint name='tj' type='fixed'><parent link='palm'/><child link='tcp'/><origin xyz='0 0 0.095'/></joint>" +
+        pads + "</robot>";
+    const nlohmann::json config = {
+        {"urdf", writeText(name + ".urdf", urdf)}, {"root_link", "palm"}, {"tcp_link", "tcp"},
+        {"approach_axis", {0, 0, 1}}, {"closing_axis", {0, 1, 0}},
+        {"actuated_joints", {{{"name", "lj"}, {"open", 0.04}, {"closed", 0.0}}}},
+        {"contact_links", {"left_finger", "right_finger", "left_pad", "right_pad"}},
+        {"mu", 0.5}, {"max_width", 0.08}, {"contact_model", "soft"}, {"torsional_friction", 0.0025}};
+    return planner::loadHand(writeText(name + ".json", config.dump()));
+  };
+  const Hand covered = hand("inside_pads_covered", "0.04"), beyond = hand("inside_pads_beyond", "0.06");
+  // TCP frame: palm z in [-0.09, -0.05], fingers z in [-0.035, 0.015]. The slab z in [-0.3, -0.045]
+  // holds the palm and stops 1 cm short of the fingers; the box between the fingers z in [-0.03, 0.03].
+  geometry::TriangleMesh slab = geometry::makeBox({0.4, 0.6, 0.255});
+  slab.vertices.row(2).array() += -0.3 + 0.1275;
+  const Scene scene(geometry::concatenate({slab, geometry::makeBox({0.06, 0.04, 0.06})}));
+  for (const Hand* h : {&covered, &beyond}) {
+    SCOPED_TRACE(h == &covered ? "covered" : "beyond");
+    planner::EvaluatorOptions options;
+    const planner::GraspEvaluator rejecting(*h, scene.object, scene.mass.center_of_mass, scene.mass.max_radius, options);
+    options.reject_inside = false;
+    const planner::GraspEvaluator accepting(*h, scene.object, scene.mass.center_of_mass, scene.mass.max_radius, options);
+    EXPECT_EQ(rejecting.insideCheckCount(), h == &covered ? 3u : 5u);
+    const Eigen::Isometry3d X_object_tcp = Eigen::Isometry3d::Identity();
+    EXPECT_EQ(accepting.evaluate(X_object_tcp).status, planner::CandidateStatus::ForceClosure);
+    EXPECT_EQ(rejecting.evaluate(X_object_tcp).status, planner::CandidateStatus::GraspCollides);
+  }
+  // Without the slab the same pose is force closure either way.
+  const Scene bare(geometry::makeBox({0.06, 0.04, 0.06}));
+  const planner::GraspEvaluator free_hand(covered, bare.object, bare.mass.center_of_mass, bare.mass.max_radius, {});
+  EXPECT_EQ(free_hand.evaluate(Eigen::Isometry3d::Identity()).status, planner::CandidateStatus::ForceClosure);
+}
+
 // The closed hand's object check skips the shapes a translating finger swept (GraspEvaluator::
 // evaluate): they stopped short of their first contact, so each is clear of the object where it
 // ends. Checked with the collision test over random open-hand-free poses at the bundled mug, the

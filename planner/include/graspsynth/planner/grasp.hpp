@@ -69,7 +69,8 @@ struct EvaluatorOptions {
   quality::Metric score_metric = quality::kEpsilonL1;
   std::optional<SupportPlane> support_plane;
   quality::Method quality_method = quality::Method::Fast;  ///< GWS method of every score
-  /// Reject grasps with a hand-shape centre inside the object (FCL only sees surface crossings,
+  /// Reject grasps with a point inside a hand shape (its centre; a hull's vertex mean) inside the
+  /// object, one per shape but where a box or hull of the same rigid body holds two (FCL only sees surface crossings,
   /// so a shape wholly inside a closed object is no collision). Only meaningful for closed
   /// meshes; planGrasps turns it off when a part of the mesh is open.
   bool reject_inside = true;
@@ -256,6 +257,10 @@ class GraspEvaluator {
   const std::vector<int>& moverJoints(int k) const { return movers_[k].joints; }
   double moverLinkSpeed(int k, int link) const;
 
+  /// How many points reject_inside tests per candidate (one per shape, less those a box or hull
+  /// of the same rigid body covers: EvaluatorOptions::reject_inside).
+  std::size_t insideCheckCount() const { return inside_checks_.size(); }
+
   const Hand& hand() const { return hand_; }
   const geometry::ObjectProximity& object() const { return object_; }
   const quality::WrenchOptions& wrenchOptions() const { return wrench_options_; }
@@ -301,6 +306,12 @@ class GraspEvaluator {
   // Per link: the rigid body it belongs to, the nearest link up the tree (itself included) whose
   // parent joint moves (0, the root, when none does). Contacts merge per body.
   std::vector<int> body_;
+  // reject_inside's points (link frame), one inside each shape but those another one covers.
+  struct InsideCheck {
+    int link;
+    Eigen::Vector3d p_link;
+  };
+  std::vector<InsideCheck> inside_checks_;
   // Opposed prismatic pairs (parallel jaws with a mimic finger): re-centred after closing.
   struct Pair { int mover_a, mover_b, actuated, joint_a, joint_b; Eigen::Vector3d axis_tcp; };
   std::vector<Pair> pairs_;
