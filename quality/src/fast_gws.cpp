@@ -9,6 +9,7 @@
 #include "graspsynth/quality/gws.hpp"
 
 #include <Eigen/Dense>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <array>
@@ -745,6 +746,32 @@ void pivotRows(double* T, int n, int w, int r, int j) {
   }
 }
 
+// Dantzig's entering column: the first index of the largest of rc[0, n) when that exceeds
+// `floor`, else -1. The maximum four at a time in AVX2 where the CPU has it (max is exact, so
+// the index found is the same).
+__attribute__((target("avx2"))) double largestAvx2(const double* rc, int n) {
+  __m256d m = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
+  int j = 0;
+  for (; j + 4 <= n; j += 4) m = _mm256_max_pd(m, _mm256_loadu_pd(rc + j));
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, m);
+  double best = std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
+  for (; j < n; ++j) best = std::max(best, rc[j]);
+  return best;
+}
+int firstLargest(const double* rc, int n, double floor) {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  double best = -std::numeric_limits<double>::infinity();
+  if (avx2) {
+    best = largestAvx2(rc, n);
+  } else {
+    for (int j = 0; j < n; ++j) best = std::max(best, rc[j]);
+  }
+  if (!(best > floor)) return -1;
+  for (int j = 0;; ++j)
+    if (rc[j] == best) return j;
+}
+
 class SliceLP {
  public:
   void init(const Eigen::Matrix<double, 6, Eigen::Dynamic>& W, const std::vector<int>& begin, bool force) {
@@ -821,13 +848,11 @@ class SliceLP {
       // Entering: the largest reduced cost (Dantzig), or the first positive one (Bland).
       const bool bland = degenerate > 8;
       int enter = -1;
-      double best = ctol;
-      for (int j = 0; j < enterable; ++j) {
-        if (rc[j] > best) {
-          enter = j;
-          best = rc[j];
-          if (bland) break;
-        }
+      if (bland) {
+        for (int j = 0; j < enterable && enter < 0; ++j)
+          if (rc[j] > ctol) enter = j;
+      } else {
+        enter = firstLargest(rc, enterable, ctol);
       }
       if (enter < 0) break;
       // Leaving: an artificial the column touches (at 0, a step of 0), else the ratio test,
