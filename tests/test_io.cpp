@@ -129,6 +129,9 @@ TEST(GraspsFile, BadFilesNameTheField) {
     return j.dump();
   };
   expectInputError("{not json", "malformed JSON");
+  // plan's table written with --out: named as such, not as malformed JSON.
+  expectInputError(io::toTable(io::readGraspsFile(text, "table")), "not a grasps file but plan's text table (the grasps file is plan's JSON output");
+  expectInputError("meshes/mug.obj with parallel-jaw: oops", "malformed JSON");
   expectInputError("[1, 2]", "not a grasps file");
   expectInputError(R"({"contacts": []})", "schema: missing: not a grasps file");
   expectInputError(edited([](auto& j) { j["schema"] = "graspsynth.grasps/0"; }), "schema: \"graspsynth.grasps/0\" is not supported");

@@ -484,6 +484,15 @@ std::string toJson(const GraspsFile& f) {
 }
 
 GraspsFile readGraspsFile(const std::string& text, const std::string& source) {
+  // `plan --format table` writes a text table, not this file: say so (a JSON parse error at its
+  // first letter would not).
+  if (const auto first = text.find_first_not_of(" \t\r\n"); first != std::string::npos && text[first] != '{' &&
+                                                               text[first] != '[') {
+    const std::string line = text.substr(first, text.find('\n', first) - first);
+    if (line.find(" grasps, ") != std::string::npos && line.find(" candidates in ") != std::string::npos)
+      throw InputError("", "not a grasps file but plan's text table (the grasps file is plan's JSON output, "
+                           "its default format)", source);
+  }
   const json::Json doc = json::parse(text, source);
   try {
     const Field root(doc, "");
