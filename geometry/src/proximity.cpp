@@ -340,52 +340,59 @@ bool withFclShape(const Shape::Impl& si, F&& f) {
   throw std::logic_error("withFclShape: mesh shapes go through FCL's BVH");
 }
 
+// The extent of the shape rotated by R (its frame's origin fixed) along the object frame's axes:
+// hulls and meshes in one pass over their vertices (R v), others by their support function.
+void rotatedExtent(const Shape::Impl& si, const Eigen::Matrix3d& R, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
+  if (si.type == Shape::Type::Convex || si.type == Shape::Type::Mesh) {
+    const Eigen::Matrix3Xd& V = si.triangle_mesh.vertices;
+    lo = hi = R * V.col(0);
+    for (Eigen::Index j = 1; j < V.cols(); ++j) {
+      const Eigen::Vector3d p = R * V.col(j);
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    return;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d d_shape = R.row(i).transpose();
+    hi[i] = si.support(d_shape);
+    lo[i] = -si.support(-d_shape);
+  }
+}
+
 // A shape placed in the object frame, for separating-axis tests against the tree's boxes and
 // triangles: its extent [lo_i, hi_i] along six unit axes (the object frame's and the shape's
 // own). The largest gap along them is a lower bound of the Euclidean distance (> 0: disjoint).
 struct PlacedShape {
-  Eigen::Matrix<double, 6, 3> axes;
+  // Rows: the object frame's axes (identity, so left out of the products), then the shape's.
+  Eigen::Matrix3d Rt, abs_Rt;
   Eigen::Matrix<double, 6, 1> lo, hi;
 
   PlacedShape(const Shape::Impl& si, const Eigen::Isometry3d& X) {
     const Eigen::Matrix3d R = X.linear();
     const Eigen::Vector3d& t = X.translation();
-    axes.topRows<3>().setIdentity();
-    axes.bottomRows<3>() = R.transpose();
-    // The object frame's axes: hulls and meshes in one pass over their vertices (R v), others
-    // by their support function. The shape's own axes: its precomputed extents.
-    if (si.type == Shape::Type::Convex || si.type == Shape::Type::Mesh) {
-      const Eigen::Matrix3Xd& V = si.triangle_mesh.vertices;
-      Eigen::Vector3d vmin = R * V.col(0), vmax = vmin;
-      for (Eigen::Index j = 1; j < V.cols(); ++j) {
-        const Eigen::Vector3d p = R * V.col(j);
-        vmin = vmin.cwiseMin(p);
-        vmax = vmax.cwiseMax(p);
-      }
-      hi.head<3>() = t + vmax;
-      lo.head<3>() = t + vmin;
-    } else {
-      for (int i = 0; i < 3; ++i) {
-        const Eigen::Vector3d d_shape = R.row(i).transpose();
-        hi[i] = t[i] + si.support(d_shape);
-        lo[i] = t[i] - si.support(-d_shape);
-      }
-    }
+    Rt = R.transpose();
+    abs_Rt = Rt.cwiseAbs();
+    Eigen::Vector3d vmin, vmax;
+    rotatedExtent(si, R, vmin, vmax);
+    hi.head<3>() = t + vmax;
+    lo.head<3>() = t + vmin;
     const Eigen::Vector3d c = R.transpose() * t;
     hi.tail<3>() = c + si.local_hi;
     lo.tail<3>() = c + si.local_lo;
   }
   double boxGap(const Eigen::Vector3d& box_lo, const Eigen::Vector3d& box_hi) const {
     const Eigen::Vector3d centre = 0.5 * (box_lo + box_hi), half = 0.5 * (box_hi - box_lo);
-    const Eigen::Matrix<double, 6, 1> c = axes * centre, r = axes.cwiseAbs() * half;
-    return ((c - r) - hi).cwiseMax(lo - (c + r)).maxCoeff();
+    const Eigen::Vector3d c = Rt * centre, r = abs_Rt * half;
+    return std::max(((centre - half) - hi.head<3>()).cwiseMax(lo.head<3>() - (centre + half)).maxCoeff(),
+                    ((c - r) - hi.tail<3>()).cwiseMax(lo.tail<3>() - (c + r)).maxCoeff());
   }
   double triangleGap(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                      const Eigen::Vector3d& e2) const {
-    const Eigen::Matrix<double, 6, 1> p0 = axes * v0, p1 = p0 + axes * e1, p2 = p0 + axes * e2;
-    const Eigen::Matrix<double, 6, 1> tmin = p0.cwiseMin(p1).cwiseMin(p2);
-    const Eigen::Matrix<double, 6, 1> tmax = p0.cwiseMax(p1).cwiseMax(p2);
-    return (tmin - hi).cwiseMax(lo - tmax).maxCoeff();
+    const Eigen::Vector3d w1 = v0 + e1, w2 = v0 + e2;
+    const Eigen::Vector3d p0 = Rt * v0, p1 = p0 + Rt * e1, p2 = p0 + Rt * e2;
+    return std::max((v0.cwiseMin(w1).cwiseMin(w2) - hi.head<3>()).cwiseMax(lo.head<3>() - v0.cwiseMax(w1).cwiseMax(w2)).maxCoeff(),
+                    (p0.cwiseMin(p1).cwiseMin(p2) - hi.tail<3>()).cwiseMax(lo.tail<3>() - p0.cwiseMax(p1).cwiseMax(p2)).maxCoeff());
   }
 };
 
@@ -883,8 +890,15 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     const Eigen::Vector3d cb = box ? c : Eigen::Vector3d(c + R * si.box_centre);
     const Eigen::Vector3d u_box = Rbt * u;
     internal::SeparatingAxis axis(si.polytope, R, c);  // convex shapes: the last triangle's separating plane
+    // The shape's axis-aligned box (a hull's: its vertices', tighter than its enclosing box's
+    // when tilted), widened by a relative 1e-12 against their rounding.
+    Eigen::Vector3d lo, hi;
+    rotatedExtent(si, R, lo, hi);
+    const Eigen::Vector3d pad = Eigen::Vector3d::Constant(1e-12 * (lo.cwiseAbs().maxCoeff() + hi.cwiseAbs().maxCoeff()));
+    lo += c - pad;
+    hi += c + pad;
     const auto hit = impl_->rays.firstSweptBox(
-        cb, Rb, h, u, max_distance, hint,
+        cb, Rb, h, lo, hi, u, max_distance, hint,
         [&](int, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
             double best, double& t) {
           if (box) return internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t);

@@ -41,9 +41,11 @@ class TriangleBvh {
                                                    Leaf&& leaf) const;
 
   /// firstSwept for an oriented box (centre `origin`, axes the columns of `axes`, half extents
-  /// `half`): a node is entered no sooner than both its box grown by the oriented box's
-  /// axis-aligned one and, along each of the box's own axes, the slab of the node's projection
-  /// widened by the box's, are reached (separating axes: exact bounds, tighter for a tilted box).
+  /// `half`) holding the swept shape, whose axis-aligned box at t = 0 is [shape_lo, shape_hi]
+  /// (the oriented box's own, or tighter: a tilted hull's vertices' extent): a node is entered
+  /// no sooner than both its box grown by the shape's axis-aligned one and, along each of the
+  /// oriented box's axes, the slab of the node's projection widened by the box's, are reached
+  /// (separating axes: exact bounds).
   /// `first`: a triangle index tested before the search (-1 or out of range: none), where a
   /// hit near the first (e.g. where a shape moving with this one touched) lets the search prune
   /// from its start; the result does not depend on it.
@@ -51,6 +53,8 @@ class TriangleBvh {
   std::optional<std::pair<double, int>> firstSweptBox(const Eigen::Vector3d& origin,
                                                       const Eigen::Matrix3d& axes,
                                                       const Eigen::Vector3d& half,
+                                                      const Eigen::Vector3d& shape_lo,
+                                                      const Eigen::Vector3d& shape_hi,
                                                       const Eigen::Vector3d& direction, double t_max,
                                                       int first, Leaf&& leaf) const;
 
@@ -281,18 +285,23 @@ template <class Leaf>
 std::optional<std::pair<double, int>> TriangleBvh::firstSweptBox(const Eigen::Vector3d& origin,
                                                                  const Eigen::Matrix3d& axes,
                                                                  const Eigen::Vector3d& half,
+                                                                 const Eigen::Vector3d& shape_lo,
+                                                                 const Eigen::Vector3d& shape_hi,
                                                                  const Eigen::Vector3d& direction,
                                                                  double t_max, int first, Leaf&& leaf) const {
   const Eigen::Vector3d inv = direction.cwiseInverse();
   const Eigen::Matrix3d At = axes.transpose(), abs_At = At.cwiseAbs();
-  const Eigen::Vector3d grow = axes.cwiseAbs() * half;
+  const Eigen::Vector3d aabb_centre = 0.5 * (shape_lo + shape_hi), grow = 0.5 * (shape_hi - shape_lo);
   const Eigen::Vector3d speed = At * direction, box_at = At * origin;
+  // Reciprocals instead of 6 divisions per node: a product differs from the quotient by an ulp or
+  // two, inside the slack below (4 eps on the exit time, 1e-12 relative on the entry).
+  const Eigen::Vector3d inv_speed = speed.cwiseInverse();
   constexpr double inf = std::numeric_limits<double>::infinity();
   return firstBy(
       t_max,
       [&](const Node& node) {
         double t0;
-        if (!rayBox(node, origin, inv, grow, inf, t0)) return inf;
+        if (!rayBox(node, aabb_centre, inv, grow, inf, t0)) return inf;
         double t1 = inf;
         // Along box axis k the node projects to c_k +- its radius, the box at t to
         // box_at_k + t speed_k +- half_k: they overlap while |box_at_k + t speed_k - c_k| <= r_k,
@@ -305,7 +314,7 @@ std::optional<std::pair<double, int>> TriangleBvh::firstSweptBox(const Eigen::Ve
             if (std::abs(p) > r[k]) return inf;
             continue;
           }
-          double a = (-r[k] - p) / speed[k], b = (r[k] - p) / speed[k];
+          double a = (-r[k] - p) * inv_speed[k], b = (r[k] - p) * inv_speed[k];
           if (a > b) std::swap(a, b);
           t0 = std::max(t0, a);
           t1 = std::min(t1, b * (1.0 + 4.0 * std::numeric_limits<double>::epsilon()));
