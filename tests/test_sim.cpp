@@ -17,6 +17,7 @@
 #endif
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
@@ -63,8 +64,10 @@ io::GraspsFile jawGrasp(const geometry::TriangleMesh& mesh, double x, double mas
   return f;
 }
 
+// One folder per test process: ctest runs the cases in parallel, and runGraspsynth captures
+// each command's output in files there (a shared folder once gave one case the other's stderr).
 std::string scratch() {
-  const std::string d = std::string(GRASPSYNTH_BINARY_DIR) + "/test_sim_scratch";
+  const std::string d = std::string(GRASPSYNTH_BINARY_DIR) + "/test_sim_scratch/" + std::to_string(::getpid());
   std::filesystem::create_directories(d);
   return d;
 }

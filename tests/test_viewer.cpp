@@ -668,7 +668,7 @@ TEST(ViewCli, PlanViewAndViewWriteTheSamePage) {
   text.replace(text.find(abs), abs.size(), "\"mug_copy.obj\"");
   writeText(dir / "moved/g.json", text);
   fs::copy_file(kMug, dir / "moved/mug_copy.obj");
-  const CliResult moved = runGraspsynth("view " + (dir / "moved/g.json") + " --out " + (dir / "moved.html"), "/");
+  const CliResult moved = runGraspsynth("view " + (dir / "moved/g.json") + " --out " + (dir / "moved.html"), dir.path());
   EXPECT_EQ(moved.code, 0) << moved.err;
 }
 
