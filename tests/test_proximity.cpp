@@ -1163,3 +1163,44 @@ TEST(Proximity, FaceNormalAt) {
   }
   EXPECT_TRUE(g::Shape::sphere(0.1).faceNormalAt({0.1, 0, 0}, 1e-6).isZero());
 }
+
+// Shape::contains against each shape's closed form on 4000 random points of its bounding box
+// (and a margin's band: a point 1 mm inside a face is held with margin 0.5 mm, not with 2 mm);
+// a hull of a box's corners holds what the box holds; a mesh shape holds nothing.
+TEST(Proximity, ShapeContainsClosedForm) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u(-0.25, 0.25);
+  const double r = 0.1, half = 0.1;
+  const g::Shape box = g::Shape::box({0.2, 0.3, 0.4});
+  Eigen::Matrix3Xd corners(3, 8);
+  for (int k = 0; k < 8; ++k)
+    corners.col(k) = Eigen::Vector3d(k & 1 ? 0.1 : -0.1, k & 2 ? 0.15 : -0.15, k & 4 ? 0.2 : -0.2);
+  const g::Shape hull = g::Shape::convex(corners);
+  const g::Shape sphere = g::Shape::sphere(r), capsule = g::Shape::capsule(r, 2 * half),
+                 cylinder = g::Shape::cylinder(r, 2 * half);
+  int inside[4] = {0, 0, 0, 0};
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    const double m = i % 2 ? 0.0 : 0.01;
+    const bool in_box = (Eigen::Vector3d(0.1, 0.15, 0.2) - p.cwiseAbs()).minCoeff() > m;
+    EXPECT_EQ(box.contains(p, m), in_box) << i;
+    EXPECT_EQ(hull.contains(p, m), in_box) << i;
+    const bool in_sphere = p.norm() < r - m;
+    EXPECT_EQ(sphere.contains(p, m), in_sphere) << i;
+    const double axial = std::max(0.0, std::abs(p.z()) - half);
+    const bool in_capsule = std::hypot(std::hypot(p.x(), p.y()), axial) < r - m;
+    EXPECT_EQ(capsule.contains(p, m), in_capsule) << i;
+    const bool in_cylinder = std::hypot(p.x(), p.y()) < r - m && std::abs(p.z()) < half - m;
+    EXPECT_EQ(cylinder.contains(p, m), in_cylinder) << i;
+    inside[0] += in_box, inside[1] += in_sphere, inside[2] += in_capsule, inside[3] += in_cylinder;
+  }
+  for (int k = 0; k < 4; ++k) EXPECT_GT(inside[k], 20) << k;  // both answers were asked for
+  for (const g::Shape* s : {&box, &hull}) {
+    EXPECT_TRUE(s->contains({0.099, 0.0, 0.0}, 0.0005)) << s->typeName();
+    EXPECT_FALSE(s->contains({0.099, 0.0, 0.0}, 0.002)) << s->typeName();
+  }
+  EXPECT_TRUE(capsule.contains({0.0, 0.0, half + 0.09}, 0.005));   // in the cap
+  EXPECT_FALSE(capsule.contains({0.0, 0.0, half + 0.09}, 0.02));
+  EXPECT_FALSE(cylinder.contains({0.0, 0.0, half + 0.04}, 0.0));   // beyond the flat end
+  EXPECT_FALSE(g::Shape::mesh(*hull.triangleMesh()).contains(Eigen::Vector3d::Zero()));
+}

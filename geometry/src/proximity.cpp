@@ -291,6 +291,23 @@ const TriangleMesh* Shape::triangleMesh() const {
   return impl_->type == Type::Convex || impl_->type == Type::Mesh ? &impl_->triangle_mesh : nullptr;
 }
 
+bool Shape::contains(const Eigen::Vector3d& p, double margin) const {
+  const Impl& si = *impl_;
+  switch (si.type) {
+    case Type::Box: return (si.half_extents - p.cwiseAbs()).minCoeff() > margin;
+    case Type::Sphere: return p.norm() < si.radius - margin;
+    case Type::Capsule:
+      return Eigen::Vector3d(p.x(), p.y(), std::max(0.0, std::abs(p.z()) - si.half_length)).norm() < si.radius - margin;
+    case Type::Cylinder:
+      return std::hypot(p.x(), p.y()) < si.radius - margin && std::abs(p.z()) < si.half_length - margin;
+    case Type::Convex:
+      // A degenerate hull triangle's zero normal fails the test: no claim then.
+      return ((si.face_normals.transpose() * p - si.face_offsets).array() < -margin).all();
+    case Type::Mesh: return false;
+  }
+  return false;
+}
+
 Eigen::Vector3d Shape::faceNormalAt(const Eigen::Vector3d& p, double tolerance) const {
   const Impl& si = *impl_;
   if (si.type == Type::Box) {

@@ -309,25 +309,6 @@ Eigen::Vector3d interiorPoint(const geometry::Shape& shape) {
   return Eigen::Vector3d::Zero();
 }
 
-// Whether p (shape frame) lies inside a box or a convex hull by more than `margin`; false for
-// other shapes.
-bool insideConvexShape(const geometry::Shape& shape, const Eigen::Vector3d& p, double margin) {
-  if (shape.type() == geometry::Shape::Type::Box)
-    return ((0.5 * shape.boxSize()).array() - p.cwiseAbs().array()).minCoeff() > margin;
-  if (shape.type() != geometry::Shape::Type::Convex) return false;
-  const geometry::TriangleMesh& hull = *shape.triangleMesh();
-  const Eigen::Vector3d mean = hull.vertices.rowwise().mean();
-  for (Eigen::Index t = 0; t < hull.triangles.cols(); ++t) {
-    const Eigen::Vector3d a = hull.vertices.col(hull.triangles(0, t));
-    Eigen::Vector3d n = (hull.vertices.col(hull.triangles(1, t)) - a).cross(hull.vertices.col(hull.triangles(2, t)) - a);
-    if (!(n.norm() > 0)) continue;
-    n.normalize();
-    if (n.dot(mean - a) > 0) n = -n;
-    if (n.dot(p - a) > -margin) return false;
-  }
-  return true;
-}
-
 bool fixedChainToRoot(const Hand& hand, int link) {
   for (int l = link; l > 0;) {
     const HandJoint& j = hand.joints()[hand.links()[l].parent_joint];
@@ -354,29 +335,32 @@ GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity
       b = joints[hand.links()[b].parent_joint].parent_link;
     body_[l] = b;
   }
-  // The points reject_inside tests, one inside each shape; a point is left out when a box or
-  // hull of the same rigid body holds both it and a point kept before: the closed hand touches
-  // no surface, so the segment between them crosses none and both lie on the same side.
+  // The points reject_inside tests, one inside each shape; a point is left out when a shape of
+  // the same rigid body holds both it and a point kept before: the closed hand touches no
+  // surface, so the segment between them crosses none and both lie on the same side.
   {
     const std::vector<Eigen::Isometry3d> X = hand.linkPoses(hand.openJoints());
+    struct Placed {
+      int body;
+      const geometry::Shape* shape;
+      Eigen::Isometry3d X_shape_tcp;
+    };
+    std::vector<Placed> placed;
+    for (size_t l = 0; l < hand.links().size(); ++l)
+      for (const LinkShape& s : shapesOf(l))
+        placed.push_back(Placed{body_[l], &s.shape, (X[l] * s.X_link_shape).inverse()});
     constexpr double kMargin = 1e-9;
+    auto holdBoth = [&](int body, const Eigen::Vector3d& p_tcp, const Eigen::Vector3d& q_tcp) {
+      return std::any_of(placed.begin(), placed.end(), [&](const Placed& a) {
+        return a.body == body && a.shape->contains(a.X_shape_tcp * p_tcp, kMargin) &&
+               a.shape->contains(a.X_shape_tcp * q_tcp, kMargin);
+      });
+    };
     for (size_t l = 0; l < hand.links().size(); ++l)
       for (const LinkShape& s : shapesOf(l)) {
         const Eigen::Vector3d p_link = s.X_link_shape * interiorPoint(s.shape);
-        const Eigen::Vector3d p_tcp = X[l] * p_link;
         const bool covered = std::any_of(inside_checks_.begin(), inside_checks_.end(), [&](const InsideCheck& c) {
-          if (body_[c.link] != body_[l]) return false;
-          const Eigen::Vector3d q_tcp = X[c.link] * c.p_link;
-          for (size_t m = 0; m < hand.links().size(); ++m) {
-            if (body_[m] != body_[l]) continue;
-            for (const LinkShape& a : shapesOf(m)) {
-              const Eigen::Isometry3d X_shape_tcp = (X[m] * a.X_link_shape).inverse();
-              if (insideConvexShape(a.shape, X_shape_tcp * p_tcp, kMargin) &&
-                  insideConvexShape(a.shape, X_shape_tcp * q_tcp, kMargin))
-                return true;
-            }
-          }
-          return false;
+          return body_[c.link] == body_[l] && holdBoth(body_[l], X[l] * p_link, X[c.link] * c.p_link);
         });
         if (!covered) inside_checks_.push_back(InsideCheck{static_cast<int>(l), p_link});
       }

@@ -56,6 +56,10 @@ class Shape {
   /// (shape frame) lies on within `tolerance` (a hull's coplanar triangles count as one face);
   /// zero on an edge or corner, off the surface, and for other shapes.
   Eigen::Vector3d faceNormalAt(const Eigen::Vector3d& p, double tolerance) const;
+  /// Whether the point p (shape frame) lies inside the shape by more than `margin` (every
+  /// face plane of a box or hull, a round shape's surface, farther than that). Mesh shapes,
+  /// which need not be closed or convex: false.
+  bool contains(const Eigen::Vector3d& p, double margin = 0.0) const;
 
   struct Impl;
   const Impl& impl() const { return *impl_; }
