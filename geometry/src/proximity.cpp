@@ -394,7 +394,7 @@ struct PlacedShape {
     rotatedExtent(si, R, vmin, vmax);
     hi.head<3>() = t + vmax;
     lo.head<3>() = t + vmin;
-    const Eigen::Vector3d c = R.transpose() * t;
+    const Eigen::Vector3d c = Rt * t;
     hi.tail<3>() = c + si.local_hi;
     lo.tail<3>() = c + si.local_lo;
   }

@@ -70,9 +70,10 @@ struct EvaluatorOptions {
   std::optional<SupportPlane> support_plane;
   quality::Method quality_method = quality::Method::Fast;  ///< GWS method of every score
   /// Reject grasps with a point inside a hand shape (its centre; a hull's vertex mean) inside the
-  /// object, one per shape but where a box or hull of the same rigid body holds two (FCL only sees surface crossings,
-  /// so a shape wholly inside a closed object is no collision). Only meaningful for closed
-  /// meshes; planGrasps turns it off when a part of the mesh is open.
+  /// object, one per shape but where a shape of the same rigid body holds two (the collision
+  /// tests only see surface crossings, so a shape wholly inside a closed object is no
+  /// collision). Only meaningful for closed meshes; planGrasps turns it off when a part of the
+  /// mesh is open.
   bool reject_inside = true;
   /// Normal force per contact for the physical metrics [N]; 0: the hand config's grip_force.
   double grip_force = 0.0;
@@ -257,8 +258,8 @@ class GraspEvaluator {
   const std::vector<int>& moverJoints(int k) const { return movers_[k].joints; }
   double moverLinkSpeed(int k, int link) const;
 
-  /// How many points reject_inside tests per candidate (one per shape, less those a box or hull
-  /// of the same rigid body covers: EvaluatorOptions::reject_inside).
+  /// How many points reject_inside tests per candidate (one per shape, less those a shape of
+  /// the same rigid body covers: EvaluatorOptions::reject_inside).
   std::size_t insideCheckCount() const { return inside_checks_.size(); }
 
   const Hand& hand() const { return hand_; }
