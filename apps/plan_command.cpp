@@ -280,7 +280,7 @@ void addPlanCommand(CLI::App& app, Runner& runner) {
   sub->add_option("--scene-units", cli->scene_units, "length unit of the --scene files: m (default), cm or mm");
   sub->add_option("--mass", cli->plan.mass, "object mass in kg (default: density x mesh volume)");
   sub->add_option("--density", cli->plan.density, "object density in kg/m^3 when no --mass (default 400)");
-  sub->add_option("--grip-force", cli->plan.grip_force, "normal force per contact in N (default: the hand's grip_force)");
+  sub->add_option("--grip-force", cli->plan.grip_force, "normal force per finger in N, shared by its contacts (default: the hand's grip_force)");
   sub->add_option("--robust-samples", cli->plan.robust_samples,
                   "perturbed trials per output grasp for its robust quality, 0: none (default 25)");
   sub->add_option("--robust-pool", cli->plan.robust_pool,

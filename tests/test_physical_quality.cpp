@@ -92,6 +92,74 @@ TEST(PhysicalMetrics, OffCentreGraspLosesPayload) {
   EXPECT_LE(physical(cs, o).gravity_resistance, 2 * 0.0025 * 10 / 0.02 + 1e-9);
 }
 
+// A force group's contacts share one normal-force budget. Closed forms: a contact repeated in
+// its own group changes nothing (conv(0, C, C) = conv(0, C)); repeated without a group it
+// doubles everything (C + C = 2 C for a convex C containing 0). Two different contacts of one
+// group lie between the two budgets: conv(0, A, B) holds (A + B) / 2 and lies in A + B, so the
+// grouped metric is between half the ungrouped one and the ungrouped one. Both methods, the
+// groups' contacts not adjacent.
+TEST(PhysicalMetrics, ForceGroupsShareTheGripForce) {
+  const double c = std::cos(M_PI / 8);
+  for (const double F : {1.0, 70.0}) {
+    const auto pair = padPair(0.03, 0.5, 0.0025, F);
+    const double g = F / std::sqrt(1 + 1 / std::pow(2 * 0.5 * c, 2));
+    // Pad 0 twice (in group 7, the copy last), pad 1 once.
+    auto grouped = pair;
+    grouped.push_back(pair[0]);
+    grouped[0].force_group = grouped[2].force_group = 7;
+    auto separate = grouped;
+    separate[0].force_group = separate[2].force_group = -1;
+    auto both = separate;  // each pad twice, no groups: twice the pair
+    both.push_back(pair[1]);
+    for (const Method m : {Method::Fast, Method::Qhull}) {
+      const QualityResult r = physical(grouped, WrenchOptions{}, m), one = physical(pair, WrenchOptions{}, m);
+      EXPECT_NEAR(r.gravity_resistance, g, 1e-9 * F) << toString(m);
+      EXPECT_NEAR(r.torque_resistance, one.torque_resistance, 1e-9 * F) << toString(m);
+    }
+    // (Four soft contacts exceed the Qhull reference's default Minkowski budget: fast only.)
+    const QualityResult one = physical(pair, WrenchOptions{}), two = physical(both, WrenchOptions{});
+    EXPECT_NEAR(two.gravity_resistance, 2 * g, 2e-9 * F);
+    EXPECT_NEAR(two.torque_resistance, 2 * one.torque_resistance, 2e-9 * F);
+    // Without the group pad 0 may push 2F, but pad 1 still limits both metrics (the worst force
+    // direction and a pure torque load the two pads alike): the pair's values.
+    const QualityResult s = physical(separate, WrenchOptions{});
+    EXPECT_NEAR(s.gravity_resistance, g, 1e-9 * F);
+    EXPECT_NEAR(s.torque_resistance, one.torque_resistance, 1e-9 * F);
+  }
+  std::mt19937_64 rng(77);
+  int checked = 0;
+  for (int i = 0; i < caseCount(300); ++i) {
+    auto cs = randomGeneralGrasp(rng, 3 + i % 2);
+    const double F = 1 + 20 * std::abs(randomUnit(rng).x());
+    for (auto& x : cs) x.max_normal_force = F, x.model = i % 2 ? ContactModel::Soft : ContactModel::Point, x.torsional_friction = 0.05;
+    WrenchOptions o;
+    o.cone_edges = 4;
+    o.torque_reference = 0.2 * randomUnit(rng);
+    auto grouped = cs;
+    grouped[0].force_group = grouped.back().force_group = 0;
+    const QualityResult u = physical(cs, o), r = physical(grouped, o);
+    const double tol = 1e-7 * (1 + u.gravity_resistance);
+    if (cs.size() == 3 && i % 4 < 2) {  // the Qhull reference (Minkowski enumeration): small grasps
+      const QualityResult q = physical(grouped, o, Method::Qhull);
+      EXPECT_NEAR(r.gravity_resistance, q.gravity_resistance, tol) << i;
+      EXPECT_NEAR(r.torque_resistance, q.torque_resistance, 1e-7 * (1 + u.torque_resistance)) << i;
+    }
+    EXPECT_LE(r.gravity_resistance, u.gravity_resistance + tol) << i;
+    EXPECT_GE(r.gravity_resistance, 0.5 * u.gravity_resistance - tol) << i;
+    EXPECT_LE(r.torque_resistance, u.torque_resistance + tol) << i;
+    EXPECT_GE(r.torque_resistance, 0.5 * u.torque_resistance - tol) << i;
+    // The unitless metrics do not see the groups.
+    QualityOptions qo;
+    qo.metrics = kEpsilonL1 | kEpsilonLinf;
+    qo.explicit_metrics = true;
+    const QualityResult a = evaluate(cs, o, qo), b = evaluate(grouped, o, qo);
+    EXPECT_EQ(a.epsilon_l1, b.epsilon_l1) << i;
+    EXPECT_EQ(a.epsilon_linf, b.epsilon_linf) << i;
+    checked += u.gravity_resistance > 0 && r.gravity_resistance < u.gravity_resistance * (1 - 1e-6);
+  }
+  EXPECT_GT(checked, caseCount(300) / 20) << "too few grasps where the group lowers the metric";
+}
+
 // Nguyen: two point contacts in the plane whose normals are tilted by alpha off their common
 // line are force-closure iff alpha < atan(mu): min_friction = tan(alpha).
 TEST(PhysicalMetrics, MinFrictionOfATiltedPlanarPair) {

@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <set>
 #include <cstdio>
@@ -1029,6 +1030,33 @@ TEST(Plan, FrankaHandFindsGrasps) {
   const auto result = planner::planGrasps(hand, mesh, options);
   EXPECT_GE(result.grasps.size(), 3u);
   checkGrasps(hand, mesh, result, options);
+  // A finger's body and its fingertip box (a fixed joint) are one rigid body: their contacts
+  // share the grip force. The payload is that of the contacts grouped by body, at most the
+  // ungrouped one (each contact at the full grip force), and lower where a finger touches twice.
+  const int left = hand.linkIndex("panda_leftfinger"), right = hand.linkIndex("panda_rightfinger");
+  int shared = 0;
+  for (const planner::GraspCandidate& g : result.grasps) {
+    std::map<int, int> per_body;
+    for (const planner::GraspContact& c : g.contacts) {
+      const bool left_side = c.link.rfind("panda_leftfinger", 0) == 0;
+      EXPECT_EQ(c.body, left_side ? left : right) << c.link;
+      ++per_body[c.body];
+    }
+    std::vector<quality::Contact> qc = planner::toQualityContacts(g.contacts);
+    for (quality::Contact& c : qc) c.max_normal_force = hand.config().grip_force;
+    quality::QualityOptions qo;
+    qo.metrics = quality::kGravityResistance;
+    qo.explicit_metrics = true;
+    const double grouped = quality::evaluate(qc, result.wrench_options, qo).gravity_resistance;
+    for (quality::Contact& c : qc) c.force_group = -1;
+    const double each = quality::evaluate(qc, result.wrench_options, qo).gravity_resistance;
+    EXPECT_NEAR(g.quality.gravity_resistance, grouped, 1e-9 * grouped);
+    EXPECT_NEAR(g.payload_kg, grouped / 9.81, 1e-6 * grouped);
+    EXPECT_LE(grouped, each * (1 + 1e-9));
+    const bool twice = std::any_of(per_body.begin(), per_body.end(), [](const auto& b) { return b.second > 1; });
+    if (twice && grouped < each * (1 - 1e-6)) ++shared;
+  }
+  EXPECT_GE(shared, 1) << "no grasp where a finger touching twice shares its grip force";
 }
 
 TEST(Plan, AllegroHandFindsGrasps) {

@@ -173,6 +173,10 @@ TEST(PrimitiveWrenches, BadInputNamesTheField) {
   expectThrowsWith(with([](auto& cs, auto&) { cs[0].max_normal_force = 0; }), "contacts[0].max_normal_force: 0 is invalid");
   expectThrowsWith(with([&](auto& cs, auto&) { cs[0].max_normal_force = nan; }), "contacts[0].max_normal_force");
   expectThrowsWith(with([&](auto& cs, auto&) { cs[1].max_normal_force = inf; }), "contacts[1].max_normal_force");
+  expectThrowsWith(with([](auto& cs, auto&) { cs[1].force_group = -2; }),
+                   "contacts[1].force_group: -2 is invalid, expected -1 (none) or a group >= 0");
+  expectThrowsWith(with([](auto& cs, auto&) { cs[0].force_group = cs[1].force_group = 3, cs[1].max_normal_force = 20; }),
+                   "contacts[1].max_normal_force: 20 [N] differs from contacts[0]'s 1 in force_group 3, expected one budget per group");
   expectThrowsWith(with([](auto&, auto& oo) { oo.cone_edges = 2; }), "cone_edges: 2 is out of range, expected 3..256");
   expectThrowsWith(with([](auto&, auto& oo) { oo.cone_edges = 1000; }), "cone_edges: 1000");
   expectThrowsWith(with([](auto&, auto& oo) { oo.torque_scale = 0; }), "torque_scale");

@@ -58,6 +58,7 @@ OrderedJson contactJson(const planner::GraspContact& c, bool with_link) {
   j["mu"] = c.mu;
   j["model"] = quality::toString(c.model);
   j["torsional_friction"] = c.torsional_friction;
+  if (c.body >= 0) j["force_group"] = c.body;  // the hand's rigid body: its contacts share the grip force
   return j;
 }
 
@@ -156,6 +157,7 @@ planner::GraspContact readContact(const Field& f) {
   c.mu = f.at("mu").number(0, 1e9);
   c.model = readModel(f.at("model"));
   c.torsional_friction = f.at("torsional_friction").number(0, 1e9);
+  if (const auto g = f.find("force_group")) c.body = static_cast<int>(g->integer(-1, 1 << 30));
   return c;
 }
 

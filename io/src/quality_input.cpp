@@ -15,7 +15,7 @@ const std::vector<std::string> kInputFields = {
     "torque_scale", "task_wrench", "planar", "wrench_metric", "edge_normalization", "id",
     "max_normal_force"};
 const std::vector<std::string> kContactFields = {"point", "normal", "mu", "model", "torsional_friction",
-                                                 "max_normal_force"};
+                                                 "max_normal_force", "force_group"};
 
 // A point or normal: 3 numbers, or 2 (the xy plane) for planar grasps.
 Eigen::Vector3d point(const Field& f, bool planar) {
@@ -108,6 +108,7 @@ QualityInput parseQualityInput(const json::Json& object, const q::QualityOptions
     if (auto v = c.find("model")) contact.model = contactModel(*v);
     if (auto v = c.find("torsional_friction")) contact.torsional_friction = v->number();
     if (auto v = c.find("max_normal_force")) contact.max_normal_force = v->number();
+    if (auto v = c.find("force_group")) contact.force_group = static_cast<int>(v->integer(-1, 1 << 30));
     input.contacts.push_back(contact);
   }
 

@@ -214,6 +214,7 @@ std::vector<quality::Contact> toQualityContacts(const std::vector<GraspContact>&
     q.mu = c.mu;
     q.model = c.model;
     q.torsional_friction = c.model == quality::ContactModel::Soft ? c.torsional_friction : 0.0;
+    q.force_group = c.body;
     out.push_back(q);
   }
   return out;
@@ -735,7 +736,6 @@ std::vector<GraspContact> GraspEvaluator::readContacts(const ClosedHand& closed)
   const std::vector<double>& link_gap = closed.link_gap;
   // Contacts: every contact-link shape within contact_tolerance of the surface (for translating
   // fingers: along their sweep, where the closing pressed them).
-  std::vector<int> body_of;  // per contact: the rigid body it is on (body_)
   for (size_t l = 0; l < hand_.links().size(); ++l) {
     const HandLink& link = hand_.links()[l];
     if (!link.contact || link_gap[l] > options_.contact_tolerance) continue;
@@ -772,6 +772,7 @@ std::vector<GraspContact> GraspEvaluator::readContacts(const ClosedHand& closed)
       }
       c.normal = contactNormal(triangle, c.point, dir, c.gap, edge_tolerance, s.shape, Xs);
       c.link = link.name;
+      c.body = body_[l];
       c.mu = cfg.mu;
       c.model = cfg.contact_model;
       c.torsional_friction = cfg.contact_model == quality::ContactModel::Soft ? cfg.torsional_friction : 0.0;
@@ -798,11 +799,8 @@ std::vector<GraspContact> GraspEvaluator::readContacts(const ClosedHand& closed)
       // at one place is one contact, whichever of its shapes reported it.
       bool merged = false;
       for (size_t i = 0; i < contacts.size() && !merged; ++i)
-        merged = body_of[i] == body_[l] && (contacts[i].point - c.point).norm() < options_.merge_distance;
-      if (!merged) {
-        contacts.push_back(std::move(c));
-        body_of.push_back(body_[l]);
-      }
+        merged = contacts[i].body == c.body && (contacts[i].point - c.point).norm() < options_.merge_distance;
+      if (!merged) contacts.push_back(std::move(c));
     }
   }
   return contacts;

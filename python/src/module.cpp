@@ -222,9 +222,12 @@ py::dict qualityOf(const py::handle& points, const py::handle& normals, const py
   q::QualityOptions base;
   std::string method = "fast", metrics = "all";
   bool metrics_given = false;
+  std::optional<py::handle> force_group;  // one integer per contact
   for (const auto& [key, value] : kwargs) {
     const std::string name = key.cast<std::string>();
-    if (kQualityInputKeys.count(name)) {
+    if (name == "force_group") {
+      force_group = value;
+    } else if (kQualityInputKeys.count(name)) {
       input[name] = toJson(value, name);
     } else if (name == "method") {
       method = optionValue<std::string>(value, name, "fast or qhull");
@@ -268,9 +271,17 @@ py::dict qualityOf(const py::handle& points, const py::handle& normals, const py
   } else {
     throw InputError("friction", "expected a number or one per contact (" + std::to_string(p.rows()) + ")");
   }
+  std::vector<long> groups;
+  if (force_group) {
+    const auto g = py::array_t<long, py::array::forcecast>::ensure(*force_group);
+    if (!g || g.ndim() != 1 || g.shape(0) != p.rows())
+      throw InputError("force_group", "expected one integer per contact (" + std::to_string(p.rows()) + ")");
+    for (py::ssize_t i = 0; i < g.shape(0); ++i) groups.push_back(g.at(i));
+  }
   Json contacts = Json::array();
   for (Eigen::Index i = 0; i < p.rows(); ++i) {
     Json c = Json::object();
+    if (!groups.empty()) c["force_group"] = groups[static_cast<std::size_t>(i)];
     c["point"] = Json::array();
     c["normal"] = Json::array();
     for (int k = 0; k < columns; ++k) {
@@ -447,8 +458,9 @@ PYBIND11_MODULE(graspsynth, m) {
         "Grasp-wrench-space metrics of contacts (points, outward normals: N x 3 arrays in m; friction: mu, "
         "one or per contact), as `graspsynth quality` prints them. Keywords: the quality input fields "
         "(contact_model, torsional_friction, max_normal_force, cone_edges, edge_normalization, torque_reference, "
-        "torque_scale, task_wrench, planar, wrench_metric) and the command's options (method, metrics, samples, "
-        "seed, max_hull_points, max_qhull_wrenches).");
+        "torque_scale, task_wrench, planar, wrench_metric), force_group (one integer per contact: contacts of one "
+        "group >= 0 share max_normal_force in the physical metrics, -1 none) and the command's options (method, "
+        "metrics, samples, seed, max_hull_points, max_qhull_wrenches).");
 
   py::class_<Mesh>(m, "Mesh", "A triangle mesh in the object frame (metres).")
       .def(py::init(&meshFromArrays), py::arg("vertices"), py::arg("triangles"),

@@ -80,6 +80,21 @@ def test_quality_per_contact_friction_equals_uniform():
         assert uniform == per_contact
 
 
+def test_quality_force_group_shares_the_normal_force():
+    # Two soft pads squeezing along y; pad 0 given twice. In one force group the copy adds
+    # nothing (the pair's payload); without a group pad 0 could push twice the force.
+    p = np.array([[0, -0.03, 0], [0, 0.03, 0], [0, -0.03, 0]])
+    n = np.array([[0, -1.0, 0], [0, 1, 0], [0, -1, 0]])
+    kw = dict(contact_model="soft", torsional_friction=0.0025, max_normal_force=70,
+              metrics="gravity_resistance,torque_resistance")
+    pair = graspsynth.quality(p[:2], n[:2], 0.5, **kw)
+    grouped = graspsynth.quality(p, n, 0.5, force_group=[0, -1, 0], **kw)
+    assert grouped["gravity_resistance"] == pytest.approx(pair["gravity_resistance"], rel=1e-9)
+    assert grouped["torque_resistance"] == pytest.approx(pair["torque_resistance"], rel=1e-9)
+    with pytest.raises(ValueError, match="force_group: expected one integer per contact"):
+        graspsynth.quality(p, n, 0.5, force_group=[0, 0], **kw)
+
+
 def test_quality_errors_are_the_command_lines(tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps({"contacts": [{"point": [0, 0, 0], "normal": [1, 0, 0]},

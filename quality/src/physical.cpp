@@ -23,10 +23,49 @@ Eigen::MatrixXd unitNormalColumns(const WrenchSet& set, const std::vector<double
 
 WrenchSet physicalWrenches(const WrenchSet& set) {
   WrenchSet p = set;
-  p.wrenches = unitNormalColumns(set, set.max_normal_force);
-  p.wrenches.bottomRows(set.dim == 6 ? 3 : 1) /= set.torque_scale;
+  Eigen::MatrixXd W = unitNormalColumns(set, set.max_normal_force);
+  W.bottomRows(set.dim == 6 ? 3 : 1) /= set.torque_scale;
   p.torque_scale = 1.0;
   p.normal_force = Eigen::RowVectorXd::Ones(set.size());
+  // A force group's contacts become one budget: their columns side by side, one "contact" of the
+  // result (conv of 0 and all of them: normal forces summing to at most the group's limit).
+  // Groups in the order of their first contact; ungrouped contacts keep their own.
+  const int m = set.contactCount();
+  std::vector<int> order;  // contacts, each group's together
+  std::vector<int> begin_of{0};
+  std::vector<double> limit, mu;
+  std::vector<bool> placed(static_cast<std::size_t>(m), false);
+  for (int i = 0; i < m; ++i) {
+    if (placed[static_cast<std::size_t>(i)]) continue;
+    const int g = set.force_group.empty() ? -1 : set.force_group[static_cast<std::size_t>(i)];
+    int columns = 0;
+    for (int j = i; j < m; ++j) {
+      const bool member = j == i || (g >= 0 && set.force_group[static_cast<std::size_t>(j)] == g);
+      if (!member) continue;
+      placed[static_cast<std::size_t>(j)] = true;
+      order.push_back(j);
+      columns += set.contact_begin[j + 1] - set.contact_begin[j];
+    }
+    begin_of.push_back(begin_of.back() + columns);
+    limit.push_back(set.max_normal_force.empty() ? 1.0 : set.max_normal_force[static_cast<std::size_t>(i)]);
+    mu.push_back(set.mu.empty() ? 0.0 : set.mu[static_cast<std::size_t>(i)]);
+  }
+  if (static_cast<int>(begin_of.size()) - 1 == m) {  // no group holds two contacts
+    p.wrenches = std::move(W);
+    return p;
+  }
+  p.wrenches.resize(W.rows(), W.cols());
+  int col = 0;
+  for (const int j : order) {
+    const int b = set.contact_begin[j], n = set.contact_begin[j + 1] - b;
+    p.wrenches.middleCols(col, n) = W.middleCols(b, n);
+    col += n;
+  }
+  p.contact_begin = std::move(begin_of);
+  p.max_normal_force = std::move(limit);
+  if (!set.mu.empty()) p.mu = std::move(mu);
+  else p.mu.clear();
+  p.force_group.clear();
   return p;
 }
 

@@ -90,6 +90,14 @@ void validate(const std::vector<Contact>& contacts, const WrenchOptions& options
     if (c.max_normal_force > kMaxWrenchFactor)
       fail(at + ".max_normal_force", fmt(c.max_normal_force) + " is too large, expected at most " +
                                          fmt(kMaxWrenchFactor) + " [N]");
+    if (c.force_group < -1)
+      fail(at + ".force_group", std::to_string(c.force_group) + " is invalid, expected -1 (none) or a group >= 0");
+    for (std::size_t j = 0; j < i && c.force_group >= 0; ++j)
+      if (contacts[j].force_group == c.force_group && contacts[j].max_normal_force != c.max_normal_force) {
+        fail(at + ".max_normal_force", fmt(c.max_normal_force) + " [N] differs from contacts[" + std::to_string(j) +
+                                           "]'s " + fmt(contacts[j].max_normal_force) + " in force_group " +
+                                           std::to_string(c.force_group) + ", expected one budget per group");
+      }
     const double lever = options.torque_scale * (c.point - options.torque_reference).norm();
     if (!(lever <= kMaxWrenchFactor))
       fail(at + ".point", "lever arm |point - torque_reference| * torque_scale = " + fmt(lever) +
@@ -144,6 +152,7 @@ WrenchSet primitiveWrenches(const std::vector<Contact>& contacts, const WrenchOp
   for (const Contact& c : contacts) {
     set.max_normal_force.push_back(c.max_normal_force);
     set.mu.push_back(c.mu);
+    set.force_group.push_back(c.force_group);
   }
   const bool unit_length = options.edge_normalization == EdgeNormalization::UnitLength;
   const double s = options.torque_scale;

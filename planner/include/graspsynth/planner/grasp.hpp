@@ -56,6 +56,11 @@ struct GraspContact {
   quality::ContactModel model = quality::ContactModel::Soft;
   double torsional_friction = 0.0;
   double gap = 0.0;  ///< distance pad - surface when closing stopped [m]
+  /// The hand's rigid body the contact is on (a link and the links fixed to it), as the index
+  /// of its link whose parent joint moves (0 for the root's body); -1 when unknown. The
+  /// contacts of one body share its grip force in the physical metrics
+  /// (quality::Contact::force_group).
+  int body = -1;
 };
 
 struct EvaluatorOptions {
@@ -75,7 +80,8 @@ struct EvaluatorOptions {
   /// collision). Only meaningful for closed meshes; planGrasps turns it off when a part of the
   /// mesh is open.
   bool reject_inside = true;
-  /// Normal force per contact for the physical metrics [N]; 0: the hand config's grip_force.
+  /// Normal force per rigid body (shared by its contacts) for the physical metrics [N]; 0: the
+  /// hand config's grip_force.
   double grip_force = 0.0;
   /// Close and check the links' described shapes (HandLink::shapes) instead of the search's
   /// proxies (HandLink::search_shapes): the exact re-evaluation of the grasps a plan returns.
@@ -153,7 +159,8 @@ struct GraspCandidate {
   /// Unit, object frame: how the closed hand leaves with the object (planGrasps sets it: up along
   /// the support plane's normal when there is one, else back along -approach).
   Eigen::Vector3d retreat_direction = Eigen::Vector3d::Zero();
-  /// gravity_resistance / 9.81 with every contact at the hand's grip_force [kg]; < 0 n/a.
+  /// gravity_resistance / 9.81 with each rigid body's contacts sharing the hand's grip_force
+  /// [kg]; < 0 n/a.
   double payload_kg = -1.0;
   double gravity_margin = -1.0;     ///< payload_kg / object mass; >= 1 holds in any orientation
   std::optional<RobustQuality> robust;
@@ -243,8 +250,9 @@ class GraspEvaluator {
   /// Pad opening of a one-joint jaw with max_width for actuated values q [m]; -1 otherwise.
   double jawWidth(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
-  /// Scores contacts with the given metrics (e.g. all, for the output), every contact's
-  /// max_normal_force at the hand's grip_force; nullopt when the quality module fails
+  /// Scores contacts with the given metrics (e.g. all, for the output), the contacts of each
+  /// rigid body (GraspContact::body) sharing the hand's grip_force as their max_normal_force
+  /// (quality::Contact::force_group); nullopt when the quality module fails
   /// numerically (a NumericalError: then `error`, when given, holds its message).
   std::optional<quality::QualityResult> score(const std::vector<GraspContact>& contacts,
                                               unsigned metrics, std::string* error = nullptr,

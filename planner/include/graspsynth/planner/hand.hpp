@@ -96,8 +96,9 @@ struct HandConfig {
   double max_width = 0.0;      ///< parallel jaw: largest opening between the pads [m]; 0 = n/a
   quality::ContactModel contact_model = quality::ContactModel::Soft;
   double torsional_friction = 0.005;  ///< soft pads: max torsion / normal force [m]
-  /// Normal force each contact presses with at closing [N] (a gripper's grasping force): the
-  /// max_normal_force of the physical metrics (payload_kg) and the force limit of `validate`.
+  /// Normal force each finger (rigid body) presses with at closing [N] (a gripper's grasping
+  /// force): the max_normal_force its contacts share in the physical metrics (payload_kg) and
+  /// the force limit of `validate`.
   double grip_force = 10.0;
   bool antipodal = false;             ///< candidate generation uses antipodal pairs
   double standoff_min = 0.0, standoff_max = 0.03;  ///< TCP to surface point along approach [m]

@@ -100,13 +100,16 @@ double volumeLinf(const WrenchSet& set, long max_points);
 
 // ---------------------------------------------------------------------------------------------
 // Physical metrics (newtons, newton-metres): the L-infinity GWS with each contact's normal force
-// <= its max_normal_force and torques unscaled
+// (each force group's sum of them) <= its max_normal_force and torques unscaled
 // ---------------------------------------------------------------------------------------------
 
 /// The set in physical units: torque rows divided by the set's torque_scale (N m about the
 /// torque reference) and each column scaled so that its normal force is its contact's
 /// max_normal_force (edges of unit normal component times max_normal_force, whatever the edge
-/// normalization). torque_scale of the result is 1.
+/// normalization). torque_scale of the result is 1. Contacts of one force group (Contact::
+/// force_group) become one contact of the result, holding all their columns (so the sum of
+/// their normal forces is at most the group's max_normal_force), placed where the group's first
+/// contact was; without groups the contacts stay as they are.
 WrenchSet physicalWrenches(const WrenchSet& set);
 
 /// Largest F [N] such that every force of magnitude <= F applied at the torque reference (zero

@@ -39,6 +39,11 @@ struct Contact {
   /// Largest normal force of this contact [N] (a finger's grip force): scales this contact's
   /// wrenches in the physical metrics (gravity_resistance, torque_resistance) only.
   double max_normal_force = 1.0;
+  /// Contacts with the same force_group >= 0 share one normal-force budget in the physical
+  /// metrics: the sum of their normal forces is at most max_normal_force (which they must give
+  /// alike), as the contacts of one rigid finger share its grip force. -1: a budget of its own.
+  /// The unitless metrics (L-infinity GWS, Ferrari-Canny) keep one unit budget per contact.
+  int force_group = -1;
 };
 
 /// Range of cone_edges accepted.
@@ -68,6 +73,8 @@ struct WrenchSet {
   /// hand). Per column: the normal component of the column's force (1 for unit-normal edges;
   /// empty: 1). They let the physical metrics and min_friction work from the set alone.
   std::vector<double> max_normal_force, mu;
+  /// Per contact: its Contact::force_group (empty: -1 each, every contact a budget of its own).
+  std::vector<int> force_group;
   Eigen::RowVectorXd normal_force;
   int contactCount() const { return static_cast<int>(contact_begin.size()) - 1; }
   int size() const { return static_cast<int>(wrenches.cols()); }
