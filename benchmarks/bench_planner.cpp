@@ -4,7 +4,7 @@
 // 1. rate/<hand>/<object>/threads:<T>/rep:<R>: planGrasps on the ~15.7k-triangle scans
 //    (textured_simple_reoriented.obj of 006_mustard_bottle, 005_tomato_soup_can,
 //    035_power_drill) with time_limit 0, a fixed candidate budget (parallel-jaw 20000,
-//    three-finger 256, the Franka hand a tenth of the jaw's, Allegro and the linkage gripper
+//    three-finger 256, the Franka hand a tenth of the jaw's or --franka-candidates, Allegro and the linkage gripper
 //    (examples/hands/linkage_gripper.json, in the repository) 256), num_grasps 10, seed 1, every case
 //    ranked by `plan`'s default metric (gravity_resistance; --metric). Rate = candidates_evaluated / search_time_s
 //    (setup: mass properties, BVHs, surface pool and OMPL space, is left out and reported apart).
@@ -47,6 +47,7 @@
 //   build/bin/bench_planner                         everything (~2.5 min on 2 idle cores)
 //   build/bin/bench_planner --quick                 smoke run: 2 reps, budgets 5000/64, cap 512
 //   build/bin/bench_planner --reps 9 --candidates 20000,4000
+//   build/bin/bench_planner --franka-candidates 20000   the Franka hand at the jaw's budget
 //   build/bin/bench_planner --benchmark_filter=rate/parallel-jaw   (any Google Benchmark flag)
 //   build/bin/bench_planner --metric epsilon_l1     rank (and so score every candidate) by another
 //                                                   metric than `plan`'s default, gravity_resistance
@@ -97,6 +98,7 @@ struct Settings {
   int reps = 5;
   long jaw_candidates = 20000;    // parallel-jaw rate budget
   long other_candidates = 256;    // three-finger rate budget (the first round alone; see the comment at the top)
+  long franka_candidates = 0;     // Franka rate budget; 0: a tenth of the jaw's
   std::vector<long> first_budgets = {64, 512, 5000};
   long check_candidates = 5000;   // checks/ budget
   std::string metric = gp::PlanSettings{}.metric;  // the ranking metric: `plan`'s default
@@ -173,10 +175,12 @@ const gp::Hand& hand(const std::string& name) {
   return cache.emplace(name, gp::loadHandFromUrdf(urdf, config, packages, dir, path)).first->second;
 }
 
-// Rate budgets: the jaw's, a tenth of it for the Franka hand, the three-finger budget otherwise.
+// Rate budgets: the jaw's, a tenth of it (or --franka-candidates) for the Franka hand, the
+// three-finger budget otherwise.
 long rateBudget(const std::string& hand_name) {
   if (hand_name == "parallel-jaw") return settings.jaw_candidates;
-  if (hand_name.rfind("franka", 0) == 0) return std::max(1L, settings.jaw_candidates / 10);
+  if (hand_name.rfind("franka", 0) == 0)
+    return settings.franka_candidates > 0 ? settings.franka_candidates : std::max(1L, settings.jaw_candidates / 10);
   return settings.other_candidates;
 }
 
@@ -628,6 +632,8 @@ void parseOwnFlags(int& argc, char** argv) {
       } catch (const std::exception& e) {
         throw std::invalid_argument(std::string("--metric: ") + e.what());
       }
+    } else if (a == "--franka-candidates" || a.rfind("--franka-candidates=", 0) == 0) {
+      settings.franka_candidates = parsePositive("--franka-candidates", value("--franka-candidates"));
     } else if (a == "--candidates" || a.rfind("--candidates=", 0) == 0) {
       const std::string v = value("--candidates");
       const auto comma = v.find(',');
