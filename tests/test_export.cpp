@@ -279,7 +279,7 @@ TEST(ExportCli, BadInputIsOneLine) {
 // joints, the same joint origins, axes and limits; an unknown name is one line, exit 2.
 TEST(ExportCli, HandUrdfIsTheBuiltInHand) {
   Scratch s;
-  for (const std::string name : g::planner::builtinHandNames()) {
+  for (const std::string& name : g::planner::builtinHandNames()) {
     const std::string path = s.path + "/" + name + ".urdf";
     const auto r = g::testing::runGraspsynth("hand urdf " + name + " --out " + path, s.path);
     ASSERT_EQ(r.code, 0) << r.err;

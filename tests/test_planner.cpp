@@ -866,7 +866,9 @@ TEST(Evaluator, LinkSpeedBoundsHoldOnRandomPaths) {
         }
       }
     }
-    if (name == kLinkage) EXPECT_NEAR(tightest, 0.05 * 0.85, 1e-12);
+    if (name == kLinkage) {
+      EXPECT_NEAR(tightest, 0.05 * 0.85, 1e-12);
+    }
   }
 }
 

@@ -593,8 +593,9 @@ TEST(Proximity, SweepMatchesCollisionChecks) {
     EXPECT_LE(ref->distance, hit->distance + 1e-12) << i;
     EXPECT_GE(ref->distance, hit->distance - 1e-8) << i;
     reference_gaps.push_back(hit->distance - ref->distance);
-    if (ref->triangle == hit->triangle)
+    if (ref->triangle == hit->triangle) {
       EXPECT_LE((ref->p_object_contact - hit->p_object_contact).norm(), 1e-6) << i;
+    }
   }
   EXPECT_GT(hits, 400);
   EXPECT_GT(misses, 20);
@@ -975,9 +976,12 @@ TEST(Proximity, DistanceLowerBound) {
       ++exact_count[static_cast<int>(type)];
       ASSERT_NEAR(bound, exact.distance, 1e-12) << i << " " << shape.typeName();
     }
-    if (!exact.colliding && exact.distance > 0 && (type == g::Shape::Type::Sphere || type == g::Shape::Type::Capsule))
+    if (!exact.colliding && exact.distance > 0 && (type == g::Shape::Type::Sphere || type == g::Shape::Type::Capsule)) {
       ASSERT_TRUE(is_exact) << i;
-    if (type == g::Shape::Type::Box || type == g::Shape::Type::Convex) ASSERT_FALSE(is_exact) << i;
+    }
+    if (type == g::Shape::Type::Box || type == g::Shape::Type::Convex) {
+      ASSERT_FALSE(is_exact) << i;
+    }
     if (!exact.colliding && (shape.type() == g::Shape::Type::Sphere || shape.type() == g::Shape::Type::Capsule)) {
       // Reference: point distances (FCL, a 1e-7 m sphere) at 201 points of the segment, minus
       // the radius (FCL's own capsule distance is up to ~3e-5 m long: GJK on a curved shape).

@@ -236,7 +236,9 @@ TEST(PrimitiveWrenches, LargestAcceptedMagnitudesGiveFiniteMetrics) {
     ASSERT_TRUE(set.wrenches.allFinite());
     const QualityResult r = evaluate(set, q);
     for (const MetricInfo& m : metricTable())
-      if (r.computed & m.metric) EXPECT_TRUE(std::isfinite(metricValue(r, m.metric))) << m.name << " " << toString(model);
+      if (r.computed & m.metric) {
+        EXPECT_TRUE(std::isfinite(metricValue(r, m.metric))) << m.name << " " << toString(model);
+      }
     EXPECT_EQ(r.computed & q.metrics, q.metrics);
   }
 }
