@@ -31,13 +31,14 @@ WrenchSet physicalWrenches(const WrenchSet& set) {
   // result (conv of 0 and all of them: normal forces summing to at most the group's limit).
   // Groups in the order of their first contact; ungrouped contacts keep their own.
   const int m = set.contactCount();
+  const bool grouped = static_cast<int>(set.force_group.size()) == m;  // else no groups
   std::vector<int> order;  // contacts, each group's together
   std::vector<int> begin_of{0};
   std::vector<double> limit, mu;
   std::vector<bool> placed(static_cast<std::size_t>(m), false);
   for (int i = 0; i < m; ++i) {
     if (placed[static_cast<std::size_t>(i)]) continue;
-    const int g = set.force_group.empty() ? -1 : set.force_group[static_cast<std::size_t>(i)];
+    const int g = grouped ? set.force_group[static_cast<std::size_t>(i)] : -1;
     int columns = 0;
     for (int j = i; j < m; ++j) {
       const bool member = j == i || (g >= 0 && set.force_group[static_cast<std::size_t>(j)] == g);

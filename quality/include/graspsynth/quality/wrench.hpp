@@ -73,7 +73,8 @@ struct WrenchSet {
   /// hand). Per column: the normal component of the column's force (1 for unit-normal edges;
   /// empty: 1). They let the physical metrics and min_friction work from the set alone.
   std::vector<double> max_normal_force, mu;
-  /// Per contact: its Contact::force_group (empty: -1 each, every contact a budget of its own).
+  /// Per contact: its Contact::force_group (empty, or not one per contact: every contact a
+  /// budget of its own).
   std::vector<int> force_group;
   Eigen::RowVectorXd normal_force;
   int contactCount() const { return static_cast<int>(contact_begin.size()) - 1; }
