@@ -675,7 +675,7 @@ std::string toTable(const GraspsFile& f) {
     out << line;
   }
   if (f.object.mass) {
-    std::snprintf(line, sizeof line, "object mass %.3f kg (%s), grip force %.3g N per contact\n",
+    std::snprintf(line, sizeof line, "object mass %.3f kg (%s), grip force %.3g N per finger\n",
                   *f.object.mass, f.object.mass_from.c_str(), f.hand.grip_force.value_or(0.0));
     out << line;
   }

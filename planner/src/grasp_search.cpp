@@ -467,7 +467,7 @@ PlanResult GraspSearch::finish() {
     char text[320];
     std::snprintf(text, sizeof text,
                   "no output grasp holds the object's weight in every orientation: the best gravity_margin is %.2f "
-                  "(payload %.3g kg, object %.3g kg at grip_force %.3g N per contact); a larger grip_force, "
+                  "(payload %.3g kg, object %.3g kg at grip_force %.3g N per finger); a larger grip_force, "
                   "a lighter object or contacts nearer the centre of mass would raise it",
                   strongest->gravity_margin, strongest->payload_kg, result_.mass, result_.grip_force);
     result_.notes.push_back(text);

@@ -55,7 +55,7 @@ struct HandInfo {
   double mu = 0.5;
   double torsional_friction = 0.0;
   std::optional<double> max_width;
-  std::optional<double> grip_force;  ///< N per contact (absent in older files)
+  std::optional<double> grip_force;  ///< N per finger, shared by its contacts (absent in older files)
   Eigen::Vector3d approach_axis_tcp = Eigen::Vector3d::UnitZ();
   Eigen::Vector3d closing_axis_tcp = Eigen::Vector3d::UnitY();
   planner::HandSymmetry symmetry;  ///< the turns min_pose_distance treats as the same grasp

@@ -38,7 +38,7 @@ struct PlanSettings {
   std::optional<int> stable_pose;
   std::string approach_cone;    ///< empty: any approach (parseApproachCone)
   std::optional<double> mass, density;  ///< kg, kg/m^3 (PlanOptions)
-  std::optional<double> grip_force;     ///< N per contact; none: the hand's
+  std::optional<double> grip_force;     ///< N per finger (rigid body), shared by its contacts; none: the hand's
   int robust_samples = 25;
   int robust_pool = 0;  ///< PlanOptions::robust_pool
 };

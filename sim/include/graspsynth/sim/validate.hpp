@@ -83,7 +83,7 @@ struct ValidationResult {
 };
 
 /// The MJCF text of one grasp (public for tests and for inspection; no MuJoCo needed).
-/// `object_mesh` in the object frame (metres), `mass` in kg, `grip_force` in N per contact.
+/// `object_mesh` in the object frame (metres), `mass` in kg, `grip_force` in N per finger (each driven finger's motor presses about that).
 std::string mjcfModel(const planner::Hand& hand, const geometry::TriangleMesh& object_mesh, double mass,
                       double grip_force, const io::GraspRecord& grasp, const ValidateOptions& options,
                       std::vector<std::string>* warnings = nullptr, std::string* collision = nullptr,
