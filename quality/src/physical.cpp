@@ -34,7 +34,7 @@ WrenchSet physicalWrenches(const WrenchSet& set) {
   const bool grouped = static_cast<int>(set.force_group.size()) == m;  // else no groups
   std::vector<int> order;  // contacts, each group's together
   std::vector<int> begin_of{0};
-  std::vector<double> limit, mu;
+  std::vector<double> limit;
   std::vector<bool> placed(static_cast<std::size_t>(m), false);
   for (int i = 0; i < m; ++i) {
     if (placed[static_cast<std::size_t>(i)]) continue;
@@ -49,7 +49,6 @@ WrenchSet physicalWrenches(const WrenchSet& set) {
     }
     begin_of.push_back(begin_of.back() + columns);
     limit.push_back(set.max_normal_force.empty() ? 1.0 : set.max_normal_force[static_cast<std::size_t>(i)]);
-    mu.push_back(set.mu.empty() ? 0.0 : set.mu[static_cast<std::size_t>(i)]);
   }
   if (static_cast<int>(begin_of.size()) - 1 == m) {  // no group holds two contacts
     p.wrenches = std::move(W);
@@ -64,8 +63,7 @@ WrenchSet physicalWrenches(const WrenchSet& set) {
   }
   p.contact_begin = std::move(begin_of);
   p.max_normal_force = std::move(limit);
-  if (!set.mu.empty()) p.mu = std::move(mu);
-  else p.mu.clear();
+  p.mu.clear();  // a group's contacts may differ in friction; no metric reads it from this set
   p.force_group.clear();
   return p;
 }

@@ -109,7 +109,7 @@ double volumeLinf(const WrenchSet& set, long max_points);
 /// normalization). torque_scale of the result is 1. Contacts of one force group (Contact::
 /// force_group) become one contact of the result, holding all their columns (so the sum of
 /// their normal forces is at most the group's max_normal_force), placed where the group's first
-/// contact was; without groups the contacts stay as they are.
+/// contact was, its mu then empty (unknown); without groups the contacts stay as they are.
 WrenchSet physicalWrenches(const WrenchSet& set);
 
 /// Largest F [N] such that every force of magnitude <= F applied at the torque reference (zero
