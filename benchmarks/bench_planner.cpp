@@ -4,7 +4,8 @@
 // 1. rate/<hand>/<object>/threads:<T>/rep:<R>: planGrasps on the ~15.7k-triangle scans
 //    (textured_simple_reoriented.obj of 006_mustard_bottle, 005_tomato_soup_can,
 //    035_power_drill) with time_limit 0, a fixed candidate budget (parallel-jaw 20000,
-//    three-finger 256, the Franka hand a tenth of the jaw's or --franka-candidates, Allegro and the linkage gripper
+//    three-finger 256, the Franka hand the jaw's or --franka-candidates (its meshes throughout a
+//    tenth of that), Allegro and the linkage gripper
 //    (examples/hands/linkage_gripper.json, in the repository) 256), num_grasps 10, seed 1, every case
 //    ranked by `plan`'s default metric (gravity_resistance; --metric). Rate = candidates_evaluated / search_time_s
 //    (setup: mass properties, BVHs, surface pool and OMPL space, is left out and reported apart).
@@ -12,8 +13,9 @@
 //    5,500-6,900 candidates/s (one thread) on these scans (README "Planner benchmarks"): its default budget
 //    is 8 batches, all in the first round (rounds after the first refine near the best grasps,
 //    whose candidates close more often and run slower); `--candidates 20000,4000` measures that.
-//    Threads 1 and 2 run interleaved (1,2,1,2,... --reps times each: registration order, so a
-//    load spike on this shared machine hits both alike); Google Benchmark reports wall time
+//    Rep by rep over all the cases, threads 1 and 2 in turn within each (registration order, so
+//    a load spike on this shared machine hits one rep of the cases it overlaps, and the ratios
+//    of hands and of thread counts are measured alike); Google Benchmark reports wall time
 //    (UseRealTime) and process CPU time (all threads) of each call. For one seed the output does
 //    not depend on the thread count, and the table checks it ("same").
 // 2. first_fc/<hand>/<set>/<object>: wall time from the call to the first force-closure
@@ -47,7 +49,7 @@
 //   build/bin/bench_planner                         everything (~2.5 min on 2 idle cores)
 //   build/bin/bench_planner --quick                 smoke run: 2 reps, budgets 5000/64, cap 512
 //   build/bin/bench_planner --reps 9 --candidates 20000,4000
-//   build/bin/bench_planner --franka-candidates 20000   the Franka hand at the jaw's budget
+//   build/bin/bench_planner --franka-candidates 2000    the Franka hand at a tenth of the jaw's budget
 //   build/bin/bench_planner --benchmark_filter=rate/parallel-jaw   (any Google Benchmark flag)
 //   build/bin/bench_planner --metric epsilon_l1     rank (and so score every candidate) by another
 //                                                   metric than `plan`'s default, gravity_resistance
@@ -98,7 +100,7 @@ struct Settings {
   int reps = 5;
   long jaw_candidates = 20000;    // parallel-jaw rate budget
   long other_candidates = 256;    // three-finger rate budget (the first round alone; see the comment at the top)
-  long franka_candidates = 0;     // Franka rate budget; 0: a tenth of the jaw's
+  long franka_candidates = 0;     // Franka rate budget; 0: the jaw's (the goal compares the two at one budget)
   std::vector<long> first_budgets = {64, 512, 5000};
   long check_candidates = 5000;   // checks/ budget
   std::string metric = gp::PlanSettings{}.metric;  // the ranking metric: `plan`'s default
@@ -175,12 +177,15 @@ const gp::Hand& hand(const std::string& name) {
   return cache.emplace(name, gp::loadHandFromUrdf(urdf, config, packages, dir, path)).first->second;
 }
 
-// Rate budgets: the jaw's, a tenth of it (or --franka-candidates) for the Franka hand, the
-// three-finger budget otherwise.
+// Rate budgets: the jaw's, the same (or --franka-candidates) for the Franka hand and a tenth of
+// that for its meshes throughout, the three-finger budget otherwise.
 long rateBudget(const std::string& hand_name) {
   if (hand_name == "parallel-jaw") return settings.jaw_candidates;
+  // The meshes throughout (the proxies' reference) run ~30x slower: a tenth of the budget.
+  if (hand_name.rfind("franka", 0) == 0 && hand_name.find(kMeshReference) != std::string::npos)
+    return std::max(1L, rateBudget("franka") / 10);
   if (hand_name.rfind("franka", 0) == 0)
-    return settings.franka_candidates > 0 ? settings.franka_candidates : std::max(1L, settings.jaw_candidates / 10);
+    return settings.franka_candidates > 0 ? settings.franka_candidates : settings.jaw_candidates;
   return settings.other_candidates;
 }
 
@@ -453,14 +458,19 @@ void registerAll() {
     for (const std::string& object : kRateObjects) rates.push_back({hn, object});
     if (hasMeshReference(hn)) rates.push_back({hn + kMeshReference, kRateObjects.front()});
   }
+  // Rep by rep over all the cases (and 1, 2 threads in turn within each): a load spike on this
+  // shared machine falls on one rep of the cases it overlaps, not on all the reps of one hand,
+  // so the ratios between hands (the Franka hand's share of the jaw's rate) are measured alike.
+  std::vector<std::pair<std::string, std::string>> present;
   for (const auto& [hn, object] : rates) {
-    if (!fs::exists(ycbRoot() + "/" + object + "/" + kScan)) {
+    if (fs::exists(ycbRoot() + "/" + object + "/" + kScan))
+      present.push_back({hn, object});
+    else
       std::fprintf(stderr, "bench_planner: %s/%s/%s missing, skipped\n", ycbRoot().c_str(), object.c_str(), kScan);
-      continue;
-    }
-    for (int rep = 0; rep < settings.reps; ++rep)
-      for (int threads : {1, 2}) registerRate(object, hn, threads, rep);
   }
+  for (int rep = 0; rep < settings.reps; ++rep)
+    for (const auto& [hn, object] : present)
+      for (int threads : {1, 2}) registerRate(object, hn, threads, rep);
   const std::vector<gb::BenchMesh> collected = gb::collectMeshes(ycbRoot(), "m,025_mug=cm");
   std::vector<gb::BenchMesh> scans;
   for (const auto& bm : collected) {
@@ -485,7 +495,7 @@ void printSummary() {
   if (getrusage(RUSAGE_SELF, &usage) == 0)
     std::printf("Peak RSS of this run (all cases, one process): %.1f MiB\n", usage.ru_maxrss / 1024.0);
   if (!rate_order.empty()) {
-    std::printf("Candidates per second (median over reps; search phase, wall; seed %llu; ranked by %s; 1 and 2 threads interleaved)\n",
+    std::printf("Candidates per second (median over reps; search phase, wall; seed %llu; ranked by %s; rep by rep over the cases, 1 and 2 threads in turn)\n",
                 static_cast<unsigned long long>(kSeed), settings.metric.c_str());
     std::printf("%-20s %-13s %6s %5s %8s %10s %10s %6s %6s %8s %8s %8s %8s %8s %8s %9s %5s\n", "object (scan)", "hand", "cands",
                 "reps", "setup s", "cand/s 1T", "cand/s 2T", "2T/1T", "fc", "fc/s 1T", "fc/s 2T", "wall 1T", "wall 2T",
@@ -518,23 +528,25 @@ void printSummary() {
                   same ? "yes" : "NO");
     }
     // Mesh hands against the parallel jaw on the same scans, and their proxies against the meshes.
-    auto rate1 = [&](const std::string& object, const std::string& hn) {
+    auto rate1 = [&](const std::string& object, const std::string& hn, int threads = 1) {
       const auto it = rate_samples.find({object, hn});
-      if (it == rate_samples.end() || it->second[1].empty()) return -1.0;
+      if (it == rate_samples.end() || it->second[threads].empty()) return -1.0;
       std::vector<double> x;
-      for (const auto& s : it->second[1]) x.push_back(s.rate);
+      for (const auto& s : it->second[threads]) x.push_back(s.rate);
       return median(x);
     };
     for (const std::string& hn : kMeshHands) {
       for (const std::string& object : kRateObjects) {
         const double r = rate1(object, hn), jaw = rate1(object, "parallel-jaw");
-        if (r > 0 && jaw > 0)
-          std::printf("%s on %s: %.1f %% of the parallel jaw's cand/s (1 thread)\n", hn.c_str(), object.c_str(), 100 * r / jaw);
+        const double r2 = rate1(object, hn, 2), jaw2 = rate1(object, "parallel-jaw", 2);
+        if (r > 0 && jaw > 0 && r2 > 0 && jaw2 > 0 && rateBudget(hn) == rateBudget("parallel-jaw"))
+          std::printf("%s on %s: %.1f %% (1 thread), %.1f %% (2 threads) of the parallel jaw's cand/s; budgets %ld / %ld\n",
+                      hn.c_str(), object.c_str(), 100 * r / jaw, 100 * r2 / jaw2, rateBudget(hn), rateBudget("parallel-jaw"));
       }
       const double r = rate1(kRateObjects.front(), hn), ref = rate1(kRateObjects.front(), hn + kMeshReference);
       if (r > 0 && ref > 0)
-        std::printf("%s on %s: hull proxies %.2fx the cand/s of the meshes throughout (collision_proxy none)\n", hn.c_str(),
-                    kRateObjects.front().c_str(), r / ref);
+        std::printf("%s on %s: hull proxies %.2fx the cand/s of the meshes throughout (collision_proxy none); budgets %ld / %ld\n",
+                    hn.c_str(), kRateObjects.front().c_str(), r / ref, rateBudget(hn), rateBudget(hn + kMeshReference));
     }
     std::printf("(cand/s = candidates_evaluated / search_time_s; wall, CPU = whole planGrasps call [s], CPU of all\n"
                 " threads; CPU/wall2 = cores the 2-thread runs got: well below 2 means other load took a core)\n");
