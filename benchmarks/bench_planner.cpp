@@ -181,12 +181,10 @@ const gp::Hand& hand(const std::string& name) {
 // that for its meshes throughout, the three-finger budget otherwise.
 long rateBudget(const std::string& hand_name) {
   if (hand_name == "parallel-jaw") return settings.jaw_candidates;
+  if (hand_name.rfind("franka", 0) != 0) return settings.other_candidates;
+  const long budget = settings.franka_candidates > 0 ? settings.franka_candidates : settings.jaw_candidates;
   // The meshes throughout (the proxies' reference) run ~30x slower: a tenth of the budget.
-  if (hand_name.rfind("franka", 0) == 0 && hand_name.find(kMeshReference) != std::string::npos)
-    return std::max(1L, rateBudget("franka") / 10);
-  if (hand_name.rfind("franka", 0) == 0)
-    return settings.franka_candidates > 0 ? settings.franka_candidates : settings.jaw_candidates;
-  return settings.other_candidates;
+  return hand_name.find(kMeshReference) != std::string::npos ? std::max(1L, budget / 10) : budget;
 }
 
 const g::TriangleMesh& mesh(const std::string& path, g::Units units) {
@@ -530,9 +528,11 @@ void printSummary() {
     // Mesh hands against the parallel jaw on the same scans, and their proxies against the meshes.
     auto rate1 = [&](const std::string& object, const std::string& hn, int threads = 1) {
       const auto it = rate_samples.find({object, hn});
-      if (it == rate_samples.end() || it->second[threads].empty()) return -1.0;
+      if (it == rate_samples.end()) return -1.0;
+      const auto at = it->second.find(threads);
+      if (at == it->second.end() || at->second.empty()) return -1.0;
       std::vector<double> x;
-      for (const auto& s : it->second[threads]) x.push_back(s.rate);
+      for (const auto& s : at->second) x.push_back(s.rate);
       return median(x);
     };
     for (const std::string& hn : kMeshHands) {
