@@ -18,6 +18,8 @@ graspsynth_add_test(test_cross_check SOURCES test_cross_check.cpp LIBS graspsynt
 graspsynth_add_test(test_geometry SOURCES test_geometry.cpp LIBS graspsynth::geometry)
 graspsynth_add_test(test_mesh_readers SOURCES test_mesh_readers.cpp LIBS graspsynth::geometry)
 graspsynth_add_test(test_proximity SOURCES test_proximity.cpp LIBS graspsynth::geometry)
+# Also the sweep's internal separating-axis classification against its GJK ray cast.
+target_include_directories(test_proximity PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 graspsynth_add_test(test_inspect_cli SOURCES test_inspect_cli.cpp
   LIBS graspsynth::geometry nlohmann_json::nlohmann_json)
 add_dependencies(test_inspect_cli graspsynth)

@@ -4,6 +4,8 @@
 #include "graspsynth/geometry/primitives.hpp"
 #include "graspsynth/geometry/proximity.hpp"
 #include "graspsynth/geometry/sampling.hpp"
+#include "graspsynth/geometry/mass_properties.hpp"
+#include "convex_sweep.hpp"  // internal: FaceSweep against the GJK ray cast
 
 #include <gtest/gtest.h>
 
@@ -652,6 +654,103 @@ TEST(Proximity, ConvexSweepMatchesCollisionChecks) {
   }
   EXPECT_GT(hits, 150);
   EXPECT_GT(misses, 10);
+}
+
+// The sweep's face test (FaceSweep: the polytope's face normals and the triangle's normal as
+// separating axes, vertex-face contacts proved by them) against the GJK ray cast it saves, on
+// random hulls of 6 to 32 points (flattened Gaussian clouds) and random triangles from small to
+// larger than the hull, swept towards each other: a contact it proves is GJK's to 1e-7 m (GJK
+// stops within 1e-9 m of the polytope, earlier on grazing motions), never before GJK's, free
+// 1e-6 m before it and within the tolerance at it; a miss it proves is GJK's, and the plane it
+// reports separates; an undecided triangle gets a lower bound of GJK's contact. All three
+// outcomes occur, contacts through the triangle's normal and through the polytope's faces.
+TEST(Proximity, FaceSweepAgreesWithGjk) {
+  namespace gi = graspsynth::geometry::internal;
+  using Result = gi::FaceSweep::Result;
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double tol = g::kConvexSweepTolerance;
+  int contacts = 0, misses = 0, unknown = 0, by_triangle = 0;
+  for (int q = 0; q < 4000; ++q) {
+    const Eigen::Vector3d sigma(0.003 + 0.02 * u01(rng), 0.001 + 0.01 * u01(rng), 0.005 + 0.03 * u01(rng));
+    const int count = 6 + static_cast<int>(rng() % 27);
+    Eigen::Matrix3Xd points(3, count);
+    for (int k = 0; k < count; ++k)
+      for (int r = 0; r < 3; ++r) points(r, k) = sigma[r] * n01(rng);
+    const g::TriangleMesh hull = g::convexHull(points);
+    const gi::ConvexPolytope polytope(hull);
+    ASSERT_LE(polytope.vertices.cols(), gi::ConvexPolytope::kScanBelow);
+    const Eigen::Vector3d inside = hull.vertices.rowwise().mean();
+    Eigen::Matrix3Xd normals(3, hull.triangles.cols());
+    Eigen::VectorXd offsets(hull.triangles.cols());
+    for (Eigen::Index t = 0; t < hull.triangles.cols(); ++t) {
+      const Eigen::Vector3d a = hull.vertices.col(hull.triangles(0, t));
+      Eigen::Vector3d n = (hull.vertices.col(hull.triangles(1, t)) - a).cross(hull.vertices.col(hull.triangles(2, t)) - a).normalized();
+      if (n.dot(inside - a) > 0) n = -n;
+      normals.col(t) = n;
+      offsets[t] = n.dot(a);
+    }
+    // A triangle 3 to 8 cm away in a random direction, the sweep towards it give or take 35 deg.
+    const Eigen::Vector3d toward = Eigen::Vector3d(n01(rng), n01(rng), n01(rng)).normalized();
+    const double size = 0.002 + 0.06 * u01(rng) * u01(rng);
+    const Eigen::Vector3d centre = (0.03 + 0.05 * u01(rng)) * toward;
+    Eigen::Vector3d v[3];
+    for (Eigen::Vector3d& x : v) x = centre + size * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    const Eigen::Vector3d e1 = v[1] - v[0], e2 = v[2] - v[0];
+    if (e1.cross(e2).norm() < 1e-10) continue;
+    const Eigen::Vector3d u = (toward + 0.35 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng))).normalized();
+    const double s_max = 0.05 + 0.1 * u01(rng);
+    double gjk_s = 0;
+    Eigen::Vector3d on_p, on_t;
+    if (gi::convexTriangleDistance(polytope, v[0], e1, e2, on_p, on_t) <= tol) continue;  // overlapping at the start
+    const bool gjk = gi::sweepConvexTriangle(polytope, u, v[0], e1, e2, 0.0, s_max, tol, gjk_s);
+    const gi::FaceSweep faces(polytope, normals, offsets, u, tol);
+    double s = 0;
+    Eigen::Vector3d separating = Eigen::Vector3d::Zero();
+    switch (faces.classify(v[0], e1, e2, s_max, s, &separating)) {
+      case Result::kContact: {
+        if (s > s_max) {  // proved, but past s_max: GJK finds none within it or one within 1e-7 m of s_max
+          EXPECT_TRUE(!gjk || gjk_s >= s_max - 1e-7) << q;
+          break;
+        }
+        ++contacts;
+        ASSERT_TRUE(gjk) << q;
+        EXPECT_LE(gjk_s, s + 1e-12) << q;
+        EXPECT_GE(gjk_s, s - 1e-7) << q;
+        // At s within the tolerance (the polytope moved by s u: the triangle by -s u), free before.
+        EXPECT_LE(gi::convexTriangleDistance(polytope, v[0] - s * u, e1, e2, on_p, on_t), tol * (1 + 1e-6)) << q;
+        if (s > 1e-6) {
+          EXPECT_GT(gi::convexTriangleDistance(polytope, v[0] - (s - 1e-6) * u, e1, e2, on_p, on_t), 0.0) << q;
+        }
+        // Through the triangle's normal when the polytope's nearest point is a vertex at the contact.
+        const double d = gi::convexTriangleDistance(polytope, v[0] - (s - 1e-7) * u, e1, e2, on_p, on_t);
+        by_triangle += d > 0 && (polytope.vertices.colwise() - on_p).colwise().norm().minCoeff() < 1e-12;
+        break;
+      }
+      case Result::kNone:
+        ++misses;
+        EXPECT_FALSE(gjk) << q << " GJK: " << gjk_s;
+        if (!separating.isZero()) {  // the plane it wrote separates, as SeparatingAxis takes it
+          gi::SeparatingAxis axis(polytope, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+          *axis.slot() = separating;
+          EXPECT_TRUE(axis.separates(u, v[0], e1, e2, s_max, tol)) << q;
+        }
+        break;
+      case Result::kUnknown:
+        ++unknown;
+        if (gjk) {
+          EXPECT_LE(s, gjk_s + 1e-12) << q;
+        }
+        break;
+    }
+  }
+  EXPECT_GT(contacts, 300);
+  EXPECT_GT(misses, 300);
+  EXPECT_GT(unknown, 100);
+  EXPECT_GT(by_triangle, 20);
+  EXPECT_GT(contacts - by_triangle, 100);
+  std::printf("face sweep: %d contacts (%d by the triangle's normal), %d misses, %d undecided\n", contacts, by_triangle, misses, unknown);
 }
 
 // A square grid of n x n cells of side h at z = 0, two triangles per cell; every fifth vertex

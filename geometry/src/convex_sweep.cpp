@@ -257,6 +257,118 @@ bool sweepConvexTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& 
   return finish();  // no convergence: a contact at lambda, never later than the true one
 }
 
+FaceSweep::FaceSweep(const ConvexPolytope& polytope, const Eigen::Matrix3Xd& normals,
+                     const Eigen::VectorXd& offsets, const Eigen::Vector3d& u, double tolerance)
+    : polytope_(polytope), u_(u), tolerance_(tolerance) {
+  const Eigen::Index nf = normals.cols();
+  if (polytope.vertices.cols() > ConvexPolytope::kScanBelow || nf > kMaxFaces) return;
+  for (Faces* f : {&nx_, &ny_, &nz_, &b_, &inv_a_, &tol_inv_a_}) f->resize(nf);
+  int k = 0;
+  for (int group = 0; group < 3; ++group) {
+    for (Eigen::Index f = 0; f < nf; ++f) {
+      const double a = normals.col(f).dot(u);
+      if ((a > 1e-12 ? 0 : a < -1e-12 ? 1 : 2) != group) continue;
+      nx_[k] = normals(0, f), ny_[k] = normals(1, f), nz_[k] = normals(2, f);
+      b_[k] = offsets[f];
+      inv_a_[k] = group < 2 ? 1.0 / a : 0.0;
+      tol_inv_a_[k] = tolerance * inv_a_[k];
+      ++k;
+    }
+    if (group == 0) entering_ = k;
+    if (group == 1) leaving_ = k;
+  }
+  count_ = k;
+}
+
+FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                                      const Eigen::Vector3d& e2, double s_max, double& s,
+                                      Eigen::Vector3d* separating) const {
+  const Eigen::Vector3d w[3] = {v0, v0 + e1, v0 + e2};
+  const double tol = tolerance_;
+  // The triangle moves by -s u relative to the polytope. A point x of it is on the inner side of
+  // face i's plane when g_i - s a_i <= 0 (g_i = n_i . x - b_i, a_i = n_i . u), within the
+  // tolerance of it when g_i - tol - s a_i <= 0; the triangle's least g is its vertices'.
+  // lower: the latest time a face the triangle moves into is reached (exactly; _tol: within the
+  // tolerance), a lower bound of the first contact; upper_tol: the earliest time one it moves
+  // out of is left, an upper bound.
+  if (count_ < 0) return Result::kUnknown;
+  double lower = s, lower_tol = s, upper_tol = s_max;
+  Faces g, t;
+  auto face = [&](const Faces& values, Eigen::Index from, double value) {  // its first index
+    Eigen::Index i = from;
+    while (values[i] != value) ++i;
+    return static_cast<int>(i);
+  };
+  if (count_ > 0) {  // (else a polytope of no faces: a point cloud's hull of one point, say)
+    g = (nx_ * w[0].x() + ny_ * w[0].y() + nz_ * w[0].z())
+            .min(nx_ * w[1].x() + ny_ * w[1].y() + nz_ * w[1].z())
+            .min(nx_ * w[2].x() + ny_ * w[2].y() + nz_ * w[2].z()) - b_;
+    t = g * inv_a_ - tol_inv_a_;  // the times within the tolerance
+    const int n_in = entering_, n_out = leaving_ - entering_, n_par = count_ - leaving_;
+    if (n_par > 0 && g.tail(n_par).maxCoeff() > tol) {
+      if (separating) {
+        const int i = face(g, leaving_, g.tail(n_par).maxCoeff());
+        *separating = -Eigen::Vector3d(nx_[i], ny_[i], nz_[i]);
+      }
+      return Result::kNone;
+    }
+    if (n_out > 0) upper_tol = std::min(upper_tol, t.segment(entering_, n_out).minCoeff());
+    if (n_in > 0) {
+      lower = std::max(lower, (g.head(n_in) * inv_a_.head(n_in)).maxCoeff());
+      lower_tol = std::max(lower_tol, t.head(n_in).maxCoeff());
+    }
+    if (lower_tol > upper_tol) {
+      if (separating && lower_tol > s_max && lower_tol > s)
+        *separating = -Eigen::Vector3d(nx_[face(t, 0, lower_tol)], ny_[face(t, 0, lower_tol)],
+                                       nz_[face(t, 0, lower_tol)]);
+      return Result::kNone;
+    }
+  }
+  // The triangle's normal m, oriented along u: the polytope's leading vertex reaches its plane at
+  // lower_tri (within the tolerance at lower_tri_tol).
+  const Eigen::Vector3d m = e1.cross(e2);
+  const double mu = m.dot(u_), mn = m.norm();
+  if (std::abs(mu) > 1e-12 * mn) {
+    const Eigen::Vector3d n = mu < 0 ? Eigen::Vector3d(-m) : m;
+    const Eigen::Vector3d lead = polytope_.vertices.col(polytope_.lowest(-n, 0));
+    const double gap = n.dot(v0) - n.dot(lead);
+    const double lower_tri = gap / std::abs(mu), lower_tri_tol = (gap - tol * mn) / std::abs(mu);
+    if (lower_tri_tol > upper_tol) {
+      if (separating && lower_tri_tol > s_max) *separating = -n / mn;
+      return Result::kNone;
+    }
+    if (lower_tri > lower) {
+      // The leading vertex then, inside the closed triangle (on the inner side of each edge)?
+      const Eigen::Vector3d q = lead + lower_tri * u_;
+      s = std::max(lower_tol, lower_tri_tol);
+      if (e1.cross(q - w[0]).dot(m) >= 0 &&
+          (e2 - e1).cross(q - w[1]).dot(m) >= 0 && (-e2).cross(q - w[2]).dot(m) >= 0) {
+        s = lower_tri;
+        return Result::kContact;
+      }
+      return Result::kUnknown;
+    }
+    lower_tol = std::max(lower_tol, lower_tri_tol);
+  }
+  s = lower_tol;
+  if (entering_ == 0 || !(lower > s)) return Result::kUnknown;
+  // The vertex that reaches the latest entered face's plane first: at `lower`, within the
+  // tolerance of every other face plane?
+  const Faces exact = g.head(entering_) * inv_a_.head(entering_);
+  const int f = face(exact, 0, lower);
+  int j = 0;
+  for (int k = 1; k < 3; ++k)
+    if (nx_[f] * w[k].x() + ny_[f] * w[k].y() + nz_[f] * w[k].z() <
+        nx_[f] * w[j].x() + ny_[f] * w[j].y() + nz_[f] * w[j].z())
+      j = k;
+  const Eigen::Vector3d p = w[j] - lower * u_;
+  const Faces outside = nx_ * p.x() + ny_ * p.y() + nz_ * p.z() - b_;
+  for (int i = 0; i < count_; ++i)
+    if (i != f && outside[i] > tol) return Result::kUnknown;
+  s = lower;
+  return Result::kContact;
+}
+
 double convexTriangleDistance(const ConvexPolytope& polytope, const Eigen::Vector3d& v0,
                               const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                               Eigen::Vector3d& on_polytope, Eigen::Vector3d& on_triangle,

@@ -49,6 +49,48 @@ bool sweepConvexTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& 
                          const Eigen::Vector3d& e2, double s_start, double s_max,
                          double tolerance, double& s, Eigen::Vector3d* separating = nullptr);
 
+/// Separating axes of one polytope's sweep along u (its frame) that settle most triangles
+/// without GJK: the polytope's face normals and the triangle's normal. Along each, the triangle
+/// comes within `tolerance` of the polytope's side of the plane at one time (a face it moves
+/// into), or leaves it at one (a face it moves out of): the latest of the first kind is a lower
+/// bound of the first contact, the earliest of the second an upper bound of any, so a triangle
+/// is missed when the bounds cross or the lower one is past s_max. The exact lower bound (the
+/// planes themselves) is the first contact when the triangle's vertex that reaches that face's
+/// plane first is then inside (within `tolerance` of) every other face plane, or, along the
+/// triangle's normal, when the polytope's leading vertex lands inside the triangle: a
+/// vertex-face contact, which most are (the plane separates them at every earlier s). Edge-edge
+/// contacts, overlaps at the start and what the axes leave open are GJK's, from the lower bound.
+/// For scanned polytopes (at most kScanBelow vertices) only: every triangle is kUnknown for
+/// larger ones. A triangle's answer does not depend on s_max but for kNone past it (so a sweep's
+/// result does not depend on the order of its triangles).
+class FaceSweep {
+ public:
+  static constexpr int kMaxFaces = 2 * ConvexPolytope::kScanBelow;
+  enum class Result { kContact, kNone, kUnknown };
+  /// `normals`, `offsets`: the polytope's face planes n . x <= b (unit outward n).
+  FaceSweep(const ConvexPolytope& polytope, const Eigen::Matrix3Xd& normals,
+            const Eigen::VectorXd& offsets, const Eigen::Vector3d& u, double tolerance);
+  /// For the triangle v0, v0 + e1, v0 + e2 and a lower bound s of its first contact (0, or the
+  /// enclosing box's): kContact with the first contact in s, the time the vertex meets the face
+  /// (apart before it, touching at it, or within the tolerance when the vertex passes just
+  /// outside an edge; possibly past s_max); kNone when there is no contact in [0, s_max], with
+  /// the separating plane's unit normal in `separating` where one axis settled it (for
+  /// SeparatingAxis); kUnknown with a lower bound of the contact in s, not below the one given.
+  Result classify(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                  double s_max, double& s, Eigen::Vector3d* separating = nullptr) const;
+
+ private:
+  const ConvexPolytope& polytope_;
+  const Eigen::Vector3d u_;
+  const double tolerance_;
+  // Face planes by the sign of a = n . u: entering (a > 0) in [0, entering_), leaving (a < 0)
+  // in [entering_, leaving_), parallel ones in [leaving_, count_); 1 / a and tolerance / a for
+  // the first two groups.
+  using Faces = Eigen::Array<double, Eigen::Dynamic, 1, 0, kMaxFaces, 1>;
+  int entering_ = 0, leaving_ = 0, count_ = -1;  // count_ < 0: no face test
+  Faces nx_, ny_, nz_, b_, inv_a_, tol_inv_a_;
+};
+
 /// Whether the polytope and the closed triangle intersect or come within `tolerance` (the ray
 /// cast above held at s = 0: any separating plane it finds says no). Numerical trouble says yes.
 /// `separating` as above.

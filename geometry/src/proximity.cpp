@@ -893,8 +893,9 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     // Polytopes, exact. Boxes: separating axes per triangle. Convex shapes: per triangle the
     // last separating plane, then the sweep of their enclosing box on its 4 face axes (it
     // reaches every triangle no later than the shape: a triangle it misses within the best so
-    // far is skipped, and its contact is where the ray cast starts; the 9 edge axes cost more
-    // than the GJK steps they save), then the GJK ray cast.
+    // far is skipped, and its contact is a lower bound), then the hull's face axes and the
+    // triangle's normal (FaceSweep: most contacts and misses), then, for what they leave open,
+    // the GJK ray cast from their lower bound.
     const bool box = si.type == Shape::Type::Box;
     const Eigen::Matrix3d R = X_object_shape.linear();
     const Eigen::Matrix3d Rt = R.transpose();
@@ -907,6 +908,8 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     const Eigen::Vector3d cb = box ? c : Eigen::Vector3d(c + R * si.box_centre);
     const Eigen::Vector3d u_box = Rbt * u;
     internal::SeparatingAxis axis(si.polytope, R, c);  // convex shapes: the last triangle's separating plane
+    const internal::FaceSweep faces(si.polytope, si.face_normals, si.face_offsets, u_shape,
+                                    kConvexSweepTolerance);
     // The shape's axis-aligned box (a hull's: its vertices', tighter than its enclosing box's
     // when tilted), widened by a relative 1e-12 against their rounding.
     Eigen::Vector3d lo, hi;
@@ -922,7 +925,14 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
           if (axis.separates(u, v0, e1, e2, best, kConvexSweepTolerance)) return false;
           if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t, true))
             return false;
-          return internal::sweepConvexTriangle(si.polytope, u_shape, Rt * (v0 - c), Rt * e1, Rt * e2,
+          const Eigen::Vector3d a = Rt * (v0 - c), b1 = Rt * e1, b2 = Rt * e2;
+          double s = t;
+          switch (faces.classify(a, b1, b2, best, s, axis.slot())) {
+            case internal::FaceSweep::Result::kContact: t = s; return t <= best;
+            case internal::FaceSweep::Result::kNone: return false;
+            case internal::FaceSweep::Result::kUnknown: t = s; break;
+          }
+          return internal::sweepConvexTriangle(si.polytope, u_shape, a, b1, b2,
                                                t, best, kConvexSweepTolerance, t, axis.slot());
         });
     if (!hit) return std::nullopt;
