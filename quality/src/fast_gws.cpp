@@ -973,13 +973,15 @@ double innerPolytopeGauge(const WrenchSet& physical, bool force) {
 // Minkowski enumeration stops at limits.max_hull_points (InputError naming it): a 7-contact
 // three-finger grasp on 061_foam_brick pruned to 979, 9185, 39446 points, whose hulls took
 // minutes and a gigabyte per score without a limit.
-double physicalGauge(const WrenchSet& physical, bool force, const ReferenceLimits& limits) {
+double physicalGauge(const WrenchSet& physical, bool force, const ReferenceLimits& limits,
+                     std::optional<bool> force_closure) {
   checkDim(physical.wrenches);
+  if (force_closure && !*force_closure) return 0.0;
   try {
     if (physical.dim == 6) {
       const Eigen::Matrix<double, 6, Eigen::Dynamic> W = physical.wrenches;
       try {
-        return linfForceClosure(physical, W) ? sliceGauge(W, physical.contact_begin, force) : 0.0;
+        return force_closure || linfForceClosure(physical, W) ? sliceGauge(W, physical.contact_begin, force) : 0.0;
       } catch (const Inconsistent&) {
       }
     }
@@ -1025,11 +1027,13 @@ double rayShoot(const Eigen::Ref<const Eigen::MatrixXd>& Wd, const Eigen::Ref<co
 
 }  // namespace
 
-double gravityResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits) {
-  return physicalGauge(physical, true, limits);
+double gravityResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits,
+                             std::optional<bool> force_closure) {
+  return physicalGauge(physical, true, limits, force_closure);
 }
-double torqueResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits) {
-  return physicalGauge(physical, false, limits);
+double torqueResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits,
+                            std::optional<bool> force_closure) {
+  return physicalGauge(physical, false, limits, force_closure);
 }
 
 double detail::physicalGaugeInnerPolytope(const WrenchSet& physical, bool force) {

@@ -253,13 +253,16 @@ QualityResult evaluate(const WrenchSet& set, const QualityOptions& options) {
   }
   if (want & (kGravityResistance | kTorqueResistance)) {
     const WrenchSet phys = physicalWrenches(set);
+    // Force closure, when computed above, is the physical set's too (positive scalings).
+    const std::optional<bool> fc =
+        (r.computed & kForceClosure) ? std::optional<bool>(r.force_closure) : std::nullopt;
     for (const Metric m : {kGravityResistance, kTorqueResistance}) {
       if (!(want & m)) continue;
       const bool force = m == kGravityResistance;
       attempt(m, [&] {
         const double v = qhull ? (force ? gravityResistanceQhull(phys, limits.max_hull_points)
                                         : torqueResistanceQhull(phys, limits.max_hull_points))
-                               : (force ? gravityResistanceFast(phys, limits) : torqueResistanceFast(phys, limits));
+                               : (force ? gravityResistanceFast(phys, limits, fc) : torqueResistanceFast(phys, limits, fc));
         setMetricValue(r, m, v);
       });
     }

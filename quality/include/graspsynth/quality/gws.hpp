@@ -119,10 +119,14 @@ WrenchSet physicalWrenches(const WrenchSet& set);
 /// physicalWrenches. The fast path (6-D sets): the epsilon of the 3-D slice itself, by the inner
 /// polytope over the slice's support, a small linear program solved by one warm-started simplex
 /// tableau; planar sets, or numerical trouble: the 6-D inner polytope grown under that facet
-/// distance (then the Qhull reference).
-double gravityResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits = {});
+/// distance (then the Qhull reference). `force_closure`: whether the set is force-closure when
+/// the caller knows it already (evaluate's force_closure, of the primitive wrenches: force
+/// closure does not change with the positive scalings of physicalWrenches), to skip that test.
+double gravityResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits = {},
+                             std::optional<bool> force_closure = std::nullopt);
 /// The same for a pure torque [N m]: smallest b_i / |a_i,torque|.
-double torqueResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits = {});
+double torqueResistanceFast(const WrenchSet& physical, const ReferenceLimits& limits = {},
+                            std::optional<bool> force_closure = std::nullopt);
 namespace detail {
 /// The inner polytope of the whole GWS alone (the 6-D fast path's fallback), for cross-checks; throws
 /// NumericalError on numerical trouble instead of falling back.
