@@ -312,6 +312,12 @@ void physicalCrossCheck(int m, int cases, unsigned seed) {
     const double tf = torqueResistanceFast(phys), tq = torqueResistanceQhull(phys, 200000);
     EXPECT_NEAR(gf, gq, 1e-6 * std::max(gq, 1e-3 * scale)) << what << " gravity";
     EXPECT_NEAR(tf, tq, 1e-6 * std::max(tq, 1e-3 * scale)) << what << " torque";
+    // Given the primitive wrenches' force closure (evaluate's: the physical set's too), the same
+    // values.
+    const bool closure = forceClosureFast(primitiveWrenches(cs, o).wrenches);
+    EXPECT_EQ(closure, gq > 0) << what;
+    EXPECT_NEAR(gravityResistanceFast(phys, {}, closure), gq, 1e-6 * std::max(gq, 1e-3 * scale)) << what;
+    EXPECT_NEAR(torqueResistanceFast(phys, {}, closure), tq, 1e-6 * std::max(tq, 1e-3 * scale)) << what;
     if (i % 4 == 0) {
       const WrenchSet set = primitiveWrenches(cs, o);
       const MinFriction a = minFriction(set, false), b = minFriction(set, true);
