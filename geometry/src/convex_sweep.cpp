@@ -292,12 +292,14 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
   // tolerance), a lower bound of the first contact; upper_tol: the earliest time one it moves
   // out of is left, an upper bound.
   if (count_ < 0) return Result::kUnknown;
+  const double s_given = s;
   double lower = s, lower_tol = s, upper_tol = s_max;
   Faces g, t;
-  auto face = [&](const Faces& values, Eigen::Index from, double value) {  // its first index
-    Eigen::Index i = from;
-    while (values[i] != value) ++i;
-    return static_cast<int>(i);
+  // The first face in [from, to) where `values` holds `value` (one of them does).
+  auto face = [](const Faces& values, int from, int to, double value) {
+    int i = from;
+    while (i + 1 < to && values[i] != value) ++i;
+    return i;
   };
   if (count_ > 0) {  // (else a polytope of no faces: a point cloud's hull of one point, say)
     g = (nx_ * w[0].x() + ny_ * w[0].y() + nz_ * w[0].z())
@@ -307,7 +309,7 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
     const int n_in = entering_, n_out = leaving_ - entering_, n_par = count_ - leaving_;
     if (n_par > 0 && g.tail(n_par).maxCoeff() > tol) {
       if (separating) {
-        const int i = face(g, leaving_, g.tail(n_par).maxCoeff());
+        const int i = face(g, leaving_, count_, g.tail(n_par).maxCoeff());
         *separating = -Eigen::Vector3d(nx_[i], ny_[i], nz_[i]);
       }
       return Result::kNone;
@@ -318,9 +320,10 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
       lower_tol = std::max(lower_tol, t.head(n_in).maxCoeff());
     }
     if (lower_tol > upper_tol) {
-      if (separating && lower_tol > s_max && lower_tol > s)
-        *separating = -Eigen::Vector3d(nx_[face(t, 0, lower_tol)], ny_[face(t, 0, lower_tol)],
-                                       nz_[face(t, 0, lower_tol)]);
+      if (separating && lower_tol > s_max && lower_tol > s_given) {  // one face's plane: that one
+        const int i = face(t, 0, entering_, lower_tol);
+        *separating = -Eigen::Vector3d(nx_[i], ny_[i], nz_[i]);
+      }
       return Result::kNone;
     }
   }
@@ -351,11 +354,11 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
     lower_tol = std::max(lower_tol, lower_tri_tol);
   }
   s = lower_tol;
-  if (entering_ == 0 || !(lower > s)) return Result::kUnknown;
+  if (!(lower > s_given)) return Result::kUnknown;  // no face's plane is the bound
   // The vertex that reaches the latest entered face's plane first: at `lower`, within the
   // tolerance of every other face plane?
   const Faces exact = g.head(entering_) * inv_a_.head(entering_);
-  const int f = face(exact, 0, lower);
+  const int f = face(exact, 0, entering_, lower);
   int j = 0;
   for (int k = 1; k < 3; ++k)
     if (nx_[f] * w[k].x() + ny_[f] * w[k].y() + nz_[f] * w[k].z() <
