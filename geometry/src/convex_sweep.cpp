@@ -294,7 +294,7 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
   if (count_ < 0) return Result::kUnknown;
   const double s_given = s;
   double lower = s, lower_tol = s, upper_tol = s_max;
-  Faces g, t;
+  Faces g, exact, t;
   // The first face in [from, to) where `values` holds `value` (one of them does).
   auto face = [](const Faces& values, int from, int to, double value) {
     int i = from;
@@ -305,7 +305,8 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
     g = (nx_ * w[0].x() + ny_ * w[0].y() + nz_ * w[0].z())
             .min(nx_ * w[1].x() + ny_ * w[1].y() + nz_ * w[1].z())
             .min(nx_ * w[2].x() + ny_ * w[2].y() + nz_ * w[2].z()) - b_;
-    t = g * inv_a_ - tol_inv_a_;  // the times within the tolerance
+    exact = g * inv_a_;       // the times the planes are reached (entering) or left (leaving)
+    t = exact - tol_inv_a_;   // the same within the tolerance
     const int n_in = entering_, n_out = leaving_ - entering_, n_par = count_ - leaving_;
     if (n_par > 0 && g.tail(n_par).maxCoeff() > tol) {
       if (separating) {
@@ -316,7 +317,7 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
     }
     if (n_out > 0) upper_tol = std::min(upper_tol, t.segment(entering_, n_out).minCoeff());
     if (n_in > 0) {
-      lower = std::max(lower, (g.head(n_in) * inv_a_.head(n_in)).maxCoeff());
+      lower = std::max(lower, exact.head(n_in).maxCoeff());
       lower_tol = std::max(lower_tol, t.head(n_in).maxCoeff());
     }
     if (lower_tol > upper_tol) {
@@ -357,7 +358,6 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
   if (!(lower > s_given)) return Result::kUnknown;  // no face's plane is the bound
   // The vertex that reaches the latest entered face's plane first: at `lower`, within the
   // tolerance of every other face plane?
-  const Faces exact = g.head(entering_) * inv_a_.head(entering_);
   const int f = face(exact, 0, entering_, lower);
   int j = 0;
   for (int k = 1; k < 3; ++k)

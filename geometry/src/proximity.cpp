@@ -908,8 +908,8 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
     const Eigen::Vector3d cb = box ? c : Eigen::Vector3d(c + R * si.box_centre);
     const Eigen::Vector3d u_box = Rbt * u;
     internal::SeparatingAxis axis(si.polytope, R, c);  // convex shapes: the last triangle's separating plane
-    const internal::FaceSweep faces(si.polytope, si.face_normals, si.face_offsets, u_shape,
-                                    kConvexSweepTolerance);
+    std::optional<internal::FaceSweep> faces;  // convex shapes: their face axes along the sweep
+    if (!box) faces.emplace(si.polytope, si.face_normals, si.face_offsets, u_shape, kConvexSweepTolerance);
     // The shape's axis-aligned box (a hull's: its vertices', tighter than its enclosing box's
     // when tilted), widened by a relative 1e-12 against their rounding.
     Eigen::Vector3d lo, hi;
@@ -926,11 +926,10 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
           if (!internal::sweepBoxTriangle(h, u_box, Rbt * (v0 - cb), Rbt * e1, Rbt * e2, best, t, true))
             return false;
           const Eigen::Vector3d a = Rt * (v0 - c), b1 = Rt * e1, b2 = Rt * e2;
-          double s = t;
-          switch (faces.classify(a, b1, b2, best, s, axis.slot())) {
-            case internal::FaceSweep::Result::kContact: t = s; return t <= best;
+          switch (faces->classify(a, b1, b2, best, t, axis.slot())) {  // t: the box's bound in, theirs out
+            case internal::FaceSweep::Result::kContact: return t <= best;
             case internal::FaceSweep::Result::kNone: return false;
-            case internal::FaceSweep::Result::kUnknown: t = s; break;
+            case internal::FaceSweep::Result::kUnknown: break;
           }
           return internal::sweepConvexTriangle(si.polytope, u_shape, a, b1, b2,
                                                t, best, kConvexSweepTolerance, t, axis.slot());
