@@ -1212,6 +1212,61 @@ TEST(Proximity, ConvexCollidesMatchesMeshCollision) {
   EXPECT_TRUE(cube.collides(g::Shape::convex(tetra), at({0.5 - 1e-6, 0.2, 0.1})));
 }
 
+// Support by descent from the tabulated start of a direction's cell: the minimum of d . x over
+// the vertices, as a scan finds it, for hulls of 40-300 vertices (random on ellipsoids, and a
+// box's 8 corners with points on its faces: flat faces, many ties), random directions at scales
+// from 1e-200 to 1e200, the cube's axes and diagonals (cell boundaries) and a zero or NaN
+// direction (a valid vertex, no crash).
+TEST(Proximity, DescentFromDirectionCellsFindsTheScanMinimum) {
+  namespace gi = graspsynth::geometry::internal;
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  std::vector<Eigen::Vector3d> fixed;
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z)
+        if (x || y || z) fixed.emplace_back(x, y, z);
+  int descended = 0;
+  for (int h = 0; h < 60; ++h) {
+    const int count = 40 + static_cast<int>(u01(rng) * 260);
+    g::TriangleMesh hull;
+    if (h % 2 == 0) {
+      hull = *ellipsoidHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), count).triangleMesh();
+    } else {
+      const int sides = count / 2;  // a prism on a regular polygon: flat caps of tied vertices
+      Eigen::Matrix3Xd points(3, 2 * sides);
+      for (int k = 0; k < 2 * sides; ++k) {
+        const double a = 2 * M_PI * (k % sides) / sides;
+        points.col(k) = Eigen::Vector3d(0.01 * std::cos(a), 0.01 * std::sin(a), k < sides ? -0.015 : 0.015);
+      }
+      hull = g::convexHull(points);
+    }
+    const gi::ConvexPolytope polytope(hull);
+    if (polytope.vertices.cols() <= gi::ConvexPolytope::kScanBelow) continue;
+    ++descended;
+    std::vector<Eigen::Vector3d> directions = fixed;
+    for (int k = 0; k < 300; ++k)
+      directions.push_back(std::pow(10.0, 400 * u01(rng) - 200) * Eigen::Vector3d(n01(rng), n01(rng), n01(rng)));
+    for (const Eigen::Vector3d& d : directions) {
+      const Eigen::RowVectorXd x = d.transpose() * polytope.vertices;
+      const double tol = 1e-14 * d.norm() * polytope.vertices.cwiseAbs().maxCoeff();
+      for (int start : {-1, 0, static_cast<int>(polytope.vertices.cols()) - 1}) {
+        const int j = polytope.lowest(d, start);
+        ASSERT_GE(j, 0);
+        ASSERT_LT(j, polytope.vertices.cols());
+        ASSERT_LE(x[j] - x.minCoeff(), tol) << "hull " << h << " start " << start << " d " << d.transpose();
+      }
+    }
+    for (const Eigen::Vector3d& d : {Eigen::Vector3d::Zero().eval(), Eigen::Vector3d::Constant(std::nan("")).eval()}) {
+      const int j = polytope.lowest(d);
+      EXPECT_GE(j, 0);
+      EXPECT_LT(j, polytope.vertices.cols());
+    }
+  }
+  EXPECT_GE(descended, 50);
+}
+
 // Distance of convex shapes (the library's GJK per triangle) against FCL's mesh-mesh distance
 // of the same hull as a mesh (triangle-triangle distances, exact), at random poses up to 3 cm in
 // front of the bundled mug's surface: the same distance, nearest points that far apart, the

@@ -120,7 +120,7 @@ Eigen::Vector3d closestOnTetrahedron(const Eigen::Vector3d q[4], double w[4]) {
 struct MinkowskiSupport {
   const ConvexPolytope& polytope;
   Eigen::Vector3d tri[3];
-  mutable int last = 0;  // the previous search's vertex, where the next one starts
+  mutable int last = -1;  // the previous search's vertex, where the next one starts (-1: none)
   SupportPoint operator()(const Eigen::Vector3d& d) const {
     int ia = 0;
     double best_a = d.dot(tri[0]);
@@ -174,6 +174,31 @@ ConvexPolytope::ConvexPolytope(const TriangleMesh& hull) : vertices(hull.vertice
     neighbours.insert(neighbours.end(), list.begin(), list.end());
     neighbour_start.push_back(static_cast<int>(neighbours.size()));
   }
+  if (vertices.cols() <= kScanBelow) return;
+  cell_lowest.resize(6 * kCells * kCells);
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign = 0; sign < 2; ++sign)
+      for (int i = 0; i < kCells; ++i)
+        for (int j = 0; j < kCells; ++j) {
+          Eigen::Vector3d d;
+          d[axis] = sign ? -1.0 : 1.0;
+          d[(axis + 1) % 3] = -1.0 + (2.0 * i + 1.0) / kCells;
+          d[(axis + 2) % 3] = -1.0 + (2.0 * j + 1.0) / kCells;
+          Eigen::Index best;
+          (d.transpose() * vertices).minCoeff(&best);
+          cell_lowest[static_cast<std::size_t>(cellOf(d))] = static_cast<int>(best);
+        }
+}
+
+int ConvexPolytope::cellOf(const Eigen::Vector3d& d) {
+  Eigen::Index axis;
+  const double m = d.cwiseAbs().maxCoeff(&axis);
+  if (!(m > 0) || !std::isfinite(m)) return -1;
+  const auto cell = [&](double x) {  // x / m in [-1, 1] -> 0 .. kCells - 1
+    return std::min(kCells - 1, static_cast<int>((x / m + 1.0) * (0.5 * kCells)));
+  };
+  const int a = static_cast<int>(axis);
+  return ((2 * a + (d[a] < 0 ? 1 : 0)) * kCells + cell(d[(a + 1) % 3])) * kCells + cell(d[(a + 2) % 3]);
 }
 
 int ConvexPolytope::lowest(const Eigen::Vector3d& d, int start) const {
@@ -187,7 +212,11 @@ int ConvexPolytope::lowest(const Eigen::Vector3d& d, int start) const {
     }
     return static_cast<int>(best);
   }
-  int at = start >= 0 && start < n ? start : 0;
+  if (start < 0 || start >= n) {
+    const int cell = cellOf(d);
+    start = cell < 0 ? 0 : cell_lowest[static_cast<std::size_t>(cell)];
+  }
+  int at = start;
   double at_x = d.dot(vertices.col(at));
   for (Eigen::Index steps = 0; steps < n; ++steps) {  // each step strictly lower: at most n
     int next = at;

@@ -21,16 +21,25 @@ namespace graspsynth::geometry::internal {
 /// local minimum among its vertices that is not global (the simplex method's optimality; the
 /// triangles' edges are the polytope's edges and diagonals of its faces), so descent along the
 /// neighbours from any start finds it; the steps go to the best neighbour, ties to the lowest
-/// index. Polytopes of at most kScanBelow vertices are scanned instead.
+/// index. Polytopes of at most kScanBelow vertices are scanned instead. Where no start is known,
+/// descent starts from the lowest vertex along the centre of d's cell on the unit cube's faces
+/// (kCells x kCells per face, tabulated once): a step or two from the answer instead of the
+/// polytope's diameter.
 struct ConvexPolytope {
   static constexpr int kScanBelow = 32;
+  static constexpr int kCells = 8;
   Eigen::Matrix3Xd vertices;
   std::vector<int> neighbour_start;  ///< neighbours of vertex i: [start[i], start[i + 1])
   std::vector<int> neighbours;
+  std::vector<int> cell_lowest;  ///< descended polytopes: the start for each direction cell
   ConvexPolytope() = default;
   explicit ConvexPolytope(const TriangleMesh& hull);
-  /// Index of a vertex minimising d . x, descending from `start` (scanned: the first such).
-  int lowest(const Eigen::Vector3d& d, int start) const;
+  /// Index of a vertex minimising d . x, descending from `start` (< 0: from d's cell's vertex;
+  /// scanned: the first such).
+  int lowest(const Eigen::Vector3d& d, int start = -1) const;
+
+ private:
+  static int cellOf(const Eigen::Vector3d& d);  // -1 for a zero or non-finite d
 };
 
 /// Smallest s in [s_start, s_max] at which the polytope translated by s * u touches the closed
@@ -128,7 +137,7 @@ class SeparatingAxis {
   Eigen::Vector3d measured_ = Eigen::Vector3d::Zero();  // the axis a_ and low_ belong to
   Eigen::Vector3d a_ = Eigen::Vector3d::Zero();         // the axis in the object frame
   double low_ = 0.0;                                    // the placed polytope's lowest a_ . x
-  int vertex_ = 0;                                      // its lowest vertex
+  int vertex_ = -1;                                     // its lowest vertex (-1: none yet)
 };
 
 /// Distance between the polytope and the closed triangle (0 when they intersect), by GJK with

@@ -358,8 +358,18 @@ bool withFclShape(const Shape::Impl& si, F&& f) {
 }
 
 // The extent of the shape rotated by R (its frame's origin fixed) along the object frame's axes:
-// hulls and meshes in one pass over their vertices (R v), others by their support function.
+// hulls of more than ConvexPolytope::kScanBelow vertices by descent to their six extreme vertices
+// (a few dozen vertices visited instead of all: a Franka palm's 102), smaller hulls and meshes in
+// one pass over their vertices (R v), others by their support function.
 void rotatedExtent(const Shape::Impl& si, const Eigen::Matrix3d& R, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
+  if (si.type == Shape::Type::Convex && si.polytope.vertices.cols() > internal::ConvexPolytope::kScanBelow) {
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d d = R.row(i).transpose();
+      lo[i] = d.dot(si.polytope.vertices.col(si.polytope.lowest(d)));
+      hi[i] = d.dot(si.polytope.vertices.col(si.polytope.lowest(-d)));
+    }
+    return;
+  }
   if (si.type == Shape::Type::Convex || si.type == Shape::Type::Mesh) {
     const Eigen::Matrix3Xd& V = si.triangle_mesh.vertices;
     lo = hi = R * V.col(0);
