@@ -6,6 +6,7 @@
 #include "graspsynth/geometry/sampling.hpp"
 #include "graspsynth/geometry/mass_properties.hpp"
 #include "convex_sweep.hpp"  // internal: FaceSweep against the GJK ray cast
+#include "triangle_bvh.hpp"  // internal: the any-hit ray query against brute force
 
 #include <gtest/gtest.h>
 
@@ -1265,6 +1266,31 @@ TEST(Proximity, DescentFromDirectionCellsFindsTheScanMinimum) {
     }
   }
   EXPECT_GE(descended, 50);
+}
+
+// The any-hit ray query (collides' chords) against every triangle: true exactly when the nearest
+// crossing is within the length, over 3000 random segments about the mug (lengths 0 to 10 cm).
+TEST(Proximity, RayCrossesMatchesBruteForce) {
+  const g::TriangleMesh mug = g::makeMug();
+  const graspsynth::geometry::internal::TriangleBvh tree(mug);
+  std::mt19937_64 rng(34);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int crossing = 0, compared = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d o = Eigen::Vector3d(0, 0, 0.045) + 0.05 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const Eigen::Vector3d d = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
+    const double len = 0.1 * u01(rng);
+    const auto nearest = g::raycastAllTriangles(mug, o, d);
+    if (nearest && std::abs(nearest->distance - len) < 1e-12) continue;  // a tie with the end
+    ++compared;
+    const bool expected = nearest && nearest->distance <= len;
+    ASSERT_EQ(tree.crosses(o, d, len), expected) << i;
+    crossing += expected ? 1 : 0;
+  }
+  EXPECT_GT(compared, 2990);
+  EXPECT_GT(crossing, 300);  // measured: 493
+  EXPECT_LT(crossing, 2000);
 }
 
 // Distance of convex shapes (the library's GJK per triangle) against FCL's mesh-mesh distance

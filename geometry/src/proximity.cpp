@@ -28,6 +28,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <array>
 #include <tuple>
 #include <cmath>
 #include <limits>
@@ -115,6 +116,9 @@ struct Shape::Impl {
   Eigen::Matrix3d box_axes = Eigen::Matrix3d::Identity();
   Eigen::Matrix3Xd face_normals;
   Eigen::VectorXd face_offsets;
+  // Convex: the hull's chords through its vertices' mean along the principal axes, longest
+  // first (shape frame). A triangle one crosses intersects the hull: a quick yes for collides.
+  std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 3> chords;
   // The shape's extent along its own axes, [-support(-e_i), support(e_i)] (setLocalExtents).
   Eigen::Vector3d local_lo = Eigen::Vector3d::Zero(), local_hi = Eigen::Vector3d::Zero();
 
@@ -250,6 +254,21 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
     impl->face_normals.col(t) = n;
     impl->face_offsets[t] = n.dot(a);
   }
+  // The mean is inside the hull: from it along d to the nearest face plane ahead.
+  const auto boundary = [&](const Eigen::Vector3d& d) {
+    double t = std::numeric_limits<double>::infinity();
+    for (Eigen::Index f = 0; f < impl->face_normals.cols(); ++f)
+      if (const double a = impl->face_normals.col(f).dot(d); a > 0)
+        t = std::min(t, (impl->face_offsets[f] - impl->face_normals.col(f).dot(mean)) / a);
+    return Eigen::Vector3d(mean + t * d);
+  };
+  for (int k = 0; k < 3; ++k) {  // eigenvalues ascending: the longest axis last
+    const Eigen::Vector3d d = principal.eigenvectors().col(2 - k);
+    impl->chords[static_cast<std::size_t>(k)] = {boundary(-d), boundary(d)};
+  }
+  std::stable_sort(impl->chords.begin(), impl->chords.end(), [](const auto& a, const auto& b) {
+    return (a.second - a.first).squaredNorm() > (b.second - b.first).squaredNorm();
+  });
   impl->setLocalExtents();
   return Shape(impl);
 }
@@ -571,6 +590,16 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
     const auto [a, b] = coreSegment(si, X_object_shape);
     if (impl_->rays.segmentDistance(a, b, si.radius) >= si.radius) return false;
   }
+  const bool convex = si.type == Shape::Type::Convex;
+  // Large hulls (a palm: the open-hand check's costliest shape, colliding half the time): the
+  // surface crossing a chord settles it with three ray casts (3 in 4 of a Franka palm's
+  // collisions on the mustard bottle) before the per-triangle tests.
+  if (convex && si.polytope.vertices.cols() > internal::ConvexPolytope::kScanBelow)
+    for (const auto& [p0, p1] : si.chords) {
+      const Eigen::Vector3d a = X_object_shape * p0, b = X_object_shape * p1;
+      const double len = (b - a).norm();
+      if (len > 0 && impl_->rays.crosses(a, (b - a) / len, len)) return true;
+    }
   const PlacedShape placed(si, X_object_shape);
   const fcl::detail::GJKSolver_libccd<double> solver;
   const Eigen::Matrix3d Rt = X_object_shape.linear().transpose();
@@ -579,7 +608,6 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
   // Convex shapes: the last triangle's separating plane (a node wholly behind it holds no
   // triangle the hull touches).
   internal::SeparatingAxis axis(si.polytope, X_object_shape.linear(), c);
-  const bool convex = si.type == Shape::Type::Convex;
   // The nodes the shape's box overlaps most first (where a touching triangle is likeliest: a
   // collision is found after fewer narrow-phase tests); `open` drops to -inf at a hit, which
   // ends the search.

@@ -146,6 +146,11 @@ std::optional<TriangleBvh::Hit> TriangleBvh::first(const Eigen::Vector3d& origin
   return Hit{hit->first, hit->second, direction.dot(normals_.col(hit->second))};
 }
 
+bool TriangleBvh::crosses(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                          double t_max) const {
+  return crossings(origin, direction, t_max, [](int, double) { return true; });
+}
+
 // Closest point of triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5).
 Eigen::Vector3d closestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                   const Eigen::Vector3d& b, const Eigen::Vector3d& c) {

@@ -27,6 +27,10 @@ class TriangleBvh {
   std::optional<Hit> first(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                            double t_max) const;
 
+  /// Whether the ray crosses any triangle with 0 <= t <= t_max (the search stops at the first
+  /// found, not the nearest).
+  bool crosses(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max) const;
+
   /// Nearest t in [0, t_max] at which a shape moving along origin + t * direction first touches a
   /// triangle: node boxes are grown by `grow` (the half extents of the shape's axis-aligned box
   /// about `origin`) and visited nearest entry first; `leaf(triangle, v0, e1, e2, best_t, t)`
@@ -146,6 +150,11 @@ class TriangleBvh {
                                                 int first = -1) const;
   bool rayBox(const Node& node, const Eigen::Vector3d& origin, const Eigen::Vector3d& inv_dir,
               const Eigen::Vector3d& grow, double t_max, double& t_enter) const;
+  // The ray's crossings with 0 <= t <= t_max, in tree order: visit(leaf slot, t) returns true to
+  // stop (then this returns true).
+  template <class Visit>
+  bool crossings(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_max,
+                 Visit&& visit) const;
 
   std::vector<Node> nodes_;
   std::vector<int> order_;  ///< leaf slot -> triangle index
@@ -155,9 +164,9 @@ class TriangleBvh {
 };
 
 template <class Visit>
-void TriangleBvh::all(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                      double t_max, Visit&& visit) const {
-  if (nodes_.empty()) return;
+bool TriangleBvh::crossings(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                            double t_max, Visit&& visit) const {
+  if (nodes_.empty()) return false;
   const Eigen::Vector3d inv = direction.cwiseInverse();
   int stack[128];
   int top = 0;
@@ -170,10 +179,7 @@ void TriangleBvh::all(const Eigen::Vector3d& origin, const Eigen::Vector3d& dire
       for (int s = node.left_or_start; s < node.left_or_start + node.count; ++s) {
         double t;
         const Tri& tri = tris_[static_cast<std::size_t>(s)];
-        if (rayTriangle(tri.v0, tri.e1, tri.e2, origin, direction, t_max, t)) {
-          const int tri = order_[static_cast<std::size_t>(s)];
-          visit(Hit{t, tri, direction.dot(normals_.col(tri))});
-        }
+        if (rayTriangle(tri.v0, tri.e1, tri.e2, origin, direction, t_max, t) && visit(s, t)) return true;
       }
     } else {
       const int self = static_cast<int>(&node - nodes_.data());
@@ -181,6 +187,17 @@ void TriangleBvh::all(const Eigen::Vector3d& origin, const Eigen::Vector3d& dire
       stack[top++] = self + 1;
     }
   }
+  return false;
+}
+
+template <class Visit>
+void TriangleBvh::all(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                      double t_max, Visit&& visit) const {
+  crossings(origin, direction, t_max, [&](int s, double t) {
+    const int tri = order_[static_cast<std::size_t>(s)];
+    visit(Hit{t, tri, direction.dot(normals_.col(tri))});
+    return false;
+  });
 }
 
 /// Closest point to p on the triangle (a, b, c) (Ericson 5.1.5).
