@@ -69,9 +69,15 @@ bool polytopeTrianglePatch(const Eigen::Ref<const Eigen::Matrix3Xd>& normals,
   poly[0] = v0 - centre;
   poly[1] = v0 + e1 - centre;
   poly[2] = v0 + e2 - centre;
+  const Eigen::Vector3d corner[3] = {poly[0], poly[1], poly[2]};
+  // A plane the whole triangle is well inside of (by more than the rounding of the clipped
+  // points, which stay in the triangle) would keep every vertex: skipped, same result.
+  const double keep = 1e-9 * (corner[0].cwiseAbs().maxCoeff() + corner[1].cwiseAbs().maxCoeff() +
+                              corner[2].cwiseAbs().maxCoeff() + margin);
   for (Eigen::Index k = 0; k < planes && n > 0; ++k) {
     const Eigen::Vector3d normal = normals.col(k);
     const double limit = offsets[k] + margin;
+    if (std::max({normal.dot(corner[0]), normal.dot(corner[1]), normal.dot(corner[2])}) - limit < -keep) continue;
     std::size_t m = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector3d& a = poly[i];
