@@ -1268,6 +1268,49 @@ TEST(Proximity, DescentFromDirectionCellsFindsTheScanMinimum) {
   EXPECT_GE(descended, 50);
 }
 
+// The scan of small polytopes (at most 32 vertices, four or two at a time): the first vertex of
+// the least d . x exactly as a scalar loop over Eigen's dot finds it (the same values, the same
+// tie-break), for random hulls of 4-32 points and prisms (tied caps), random and axis directions.
+TEST(Proximity, VertexScanIsTheScalarScan) {
+  namespace gi = graspsynth::geometry::internal;
+  std::mt19937_64 rng(22);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int ties = 0;
+  for (int h = 0; h < 200; ++h) {
+    g::TriangleMesh hull;
+    if (h % 4 == 3) {
+      const int sides = 3 + h % 14;
+      Eigen::Matrix3Xd points(3, 2 * sides);
+      for (int k = 0; k < 2 * sides; ++k) {
+        const double a = 2 * M_PI * (k % sides) / sides;
+        points.col(k) = Eigen::Vector3d(0.01 * std::cos(a), 0.01 * std::sin(a), k < sides ? -0.015 : 0.015);
+      }
+      hull = g::convexHull(points);
+    } else {
+      hull = *randomHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), 4 + h % 29).triangleMesh();
+    }
+    const gi::ConvexPolytope polytope(hull);
+    ASSERT_LE(polytope.vertices.cols(), gi::ConvexPolytope::kScanBelow);
+    std::vector<Eigen::Vector3d> directions{Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(),
+                                            Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY()};
+    for (int k = 0; k < 100; ++k) directions.emplace_back(n01(rng), n01(rng), n01(rng));
+    for (const Eigen::Vector3d& d : directions) {
+      int expected = 0;
+      double least = d.dot(polytope.vertices.col(0));
+      int at_least = 1;
+      for (Eigen::Index j = 1; j < polytope.vertices.cols(); ++j) {
+        const double x = d.dot(polytope.vertices.col(j));
+        if (x < least) least = x, expected = static_cast<int>(j), at_least = 1;
+        else if (x == least) ++at_least;
+      }
+      ties += at_least > 1 ? 1 : 0;
+      ASSERT_EQ(polytope.lowest(d), expected) << "hull " << h << " d " << d.transpose();
+    }
+  }
+  EXPECT_GT(ties, 50);  // the prisms' caps along +-z
+}
+
 // The any-hit ray query (collides' chords) against every triangle: true exactly when the nearest
 // crossing is within the length, over 3000 random segments about the mug (lengths 0 to 10 cm).
 TEST(Proximity, RayCrossesMatchesBruteForce) {

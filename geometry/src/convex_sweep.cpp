@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <limits>
 
+#include <immintrin.h>
+
 namespace graspsynth::geometry::internal {
 namespace {
 
@@ -174,7 +176,14 @@ ConvexPolytope::ConvexPolytope(const TriangleMesh& hull) : vertices(hull.vertice
     neighbours.insert(neighbours.end(), list.begin(), list.end());
     neighbour_start.push_back(static_cast<int>(neighbours.size()));
   }
-  if (vertices.cols() <= kScanBelow) return;
+  if (vertices.cols() <= kScanBelow) {
+    const Eigen::Index padded = (vertices.cols() + 3) / 4 * 4;
+    columns.resize(static_cast<std::size_t>(3 * padded));
+    for (Eigen::Index j = 0; j < padded; ++j)
+      for (int r = 0; r < 3; ++r)
+        columns[static_cast<std::size_t>(r * padded + j)] = vertices(r, j < vertices.cols() ? j : 0);
+    return;
+  }
   cell_lowest.resize(6 * kCells * kCells);
   for (int axis = 0; axis < 3; ++axis)
     for (int sign = 0; sign < 2; ++sign)
@@ -201,16 +210,53 @@ int ConvexPolytope::cellOf(const Eigen::Vector3d& d) {
   return ((2 * a + (d[a] < 0 ? 1 : 0)) * kCells + cell(d[(a + 1) % 3])) * kCells + cell(d[(a + 2) % 3]);
 }
 
+namespace {
+
+// out[j] = (d_x x_j + d_y y_j) + d_z z_j (Eigen's order for a 3-vector dot: the same values) for
+// the padded coordinate runs of ConvexPolytope::columns; returns the least. AVX2 where the CPU
+// has it (no FMA: the same roundings), else SSE2, four or two at a time.
+__attribute__((target("avx2"))) double dotsAvx2(const double* c, int padded, const Eigen::Vector3d& d, double* out) {
+  const __m256d dx = _mm256_set1_pd(d.x()), dy = _mm256_set1_pd(d.y()), dz = _mm256_set1_pd(d.z());
+  __m256d least = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+  for (int j = 0; j < padded; j += 4) {
+    const __m256d v = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, _mm256_loadu_pd(c + j)),
+                                                  _mm256_mul_pd(dy, _mm256_loadu_pd(c + padded + j))),
+                                    _mm256_mul_pd(dz, _mm256_loadu_pd(c + 2 * padded + j)));
+    _mm256_storeu_pd(out + j, v);
+    least = _mm256_min_pd(least, v);
+  }
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, least);
+  return std::min(std::min(lanes[0], lanes[1]), std::min(lanes[2], lanes[3]));
+}
+double dotsSse2(const double* c, int padded, const Eigen::Vector3d& d, double* out) {
+  const __m128d dx = _mm_set1_pd(d.x()), dy = _mm_set1_pd(d.y()), dz = _mm_set1_pd(d.z());
+  __m128d least = _mm_set1_pd(std::numeric_limits<double>::infinity());
+  for (int j = 0; j < padded; j += 2) {
+    const __m128d v = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, _mm_loadu_pd(c + j)), _mm_mul_pd(dy, _mm_loadu_pd(c + padded + j))),
+                                 _mm_mul_pd(dz, _mm_loadu_pd(c + 2 * padded + j)));
+    _mm_storeu_pd(out + j, v);
+    least = _mm_min_pd(least, v);
+  }
+  alignas(16) double lanes[2];
+  _mm_store_pd(lanes, least);
+  return std::min(lanes[0], lanes[1]);
+}
+
+}  // namespace
+
 int ConvexPolytope::lowest(const Eigen::Vector3d& d, int start) const {
   const Eigen::Index n = vertices.cols();
   if (n <= kScanBelow) {
-    Eigen::Index best = 0;
-    double best_x = d.dot(vertices.col(0));
-    for (Eigen::Index j = 1; j < n; ++j) {
-      const double x = d.dot(vertices.col(j));
-      if (x < best_x) best_x = x, best = j;
-    }
-    return static_cast<int>(best);
+    // The first vertex of the least d . x; a NaN value (a NaN d) is never the least: vertex 0
+    // then, as the scalar scan gave.
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    const int padded = static_cast<int>(columns.size() / 3);
+    double x[kScanBelow + 4];
+    const double least = avx2 ? dotsAvx2(columns.data(), padded, d, x) : dotsSse2(columns.data(), padded, d, x);
+    for (int j = 0; j < n; ++j)
+      if (x[j] == least) return j;
+    return 0;
   }
   if (start < 0 || start >= n) {
     const int cell = cellOf(d);

@@ -32,6 +32,9 @@ struct ConvexPolytope {
   std::vector<int> neighbour_start;  ///< neighbours of vertex i: [start[i], start[i + 1])
   std::vector<int> neighbours;
   std::vector<int> cell_lowest;  ///< descended polytopes: the start for each direction cell
+  /// Scanned polytopes: the vertices' x, y, z coordinates in three runs of a multiple of 4
+  /// (padded with vertex 0), for the scan four (AVX2) or two (SSE2) vertices at a time.
+  std::vector<double> columns;
   ConvexPolytope() = default;
   explicit ConvexPolytope(const TriangleMesh& hull);
   /// Index of a vertex minimising d . x, descending from `start` (< 0: from d's cell's vertex;
