@@ -260,7 +260,7 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
     for (Eigen::Index f = 0; f < impl->face_normals.cols(); ++f)
       if (const double a = impl->face_normals.col(f).dot(d); a > 0)
         t = std::min(t, (impl->face_offsets[f] - impl->face_normals.col(f).dot(mean)) / a);
-    return Eigen::Vector3d(mean + t * d);
+    return std::isfinite(t) ? Eigen::Vector3d(mean + t * d) : mean;  // (bounded: always finite)
   };
   for (int k = 0; k < 3; ++k) {  // eigenvalues ascending: the longest axis last
     const Eigen::Vector3d d = principal.eigenvectors().col(2 - k);
