@@ -1213,6 +1213,17 @@ TEST(Proximity, ConvexCollidesMatchesMeshCollision) {
   EXPECT_TRUE(cube.collides(g::Shape::convex(tetra), at({0.5 - 1e-6, 0.2, 0.1})));
 }
 
+// The hull of a prism on a regular polygon of `sides` (radius 1 cm, 3 cm tall): flat caps of
+// tied vertices along +-z.
+g::TriangleMesh prismHull(int sides) {
+  Eigen::Matrix3Xd points(3, 2 * sides);
+  for (int k = 0; k < 2 * sides; ++k) {
+    const double a = 2 * M_PI * (k % sides) / sides;
+    points.col(k) = Eigen::Vector3d(0.01 * std::cos(a), 0.01 * std::sin(a), k < sides ? -0.015 : 0.015);
+  }
+  return g::convexHull(points);
+}
+
 // Support by descent from the tabulated start of a direction's cell: the minimum of d . x over
 // the vertices, as a scan finds it, for hulls of 40-300 vertices (random on ellipsoids, and a
 // box's 8 corners with points on its faces: flat faces, many ties), random directions at scales
@@ -1235,13 +1246,7 @@ TEST(Proximity, DescentFromDirectionCellsFindsTheScanMinimum) {
     if (h % 2 == 0) {
       hull = *ellipsoidHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), count).triangleMesh();
     } else {
-      const int sides = count / 2;  // a prism on a regular polygon: flat caps of tied vertices
-      Eigen::Matrix3Xd points(3, 2 * sides);
-      for (int k = 0; k < 2 * sides; ++k) {
-        const double a = 2 * M_PI * (k % sides) / sides;
-        points.col(k) = Eigen::Vector3d(0.01 * std::cos(a), 0.01 * std::sin(a), k < sides ? -0.015 : 0.015);
-      }
-      hull = g::convexHull(points);
+      hull = prismHull(count / 2);
     }
     const gi::ConvexPolytope polytope(hull);
     if (polytope.vertices.cols() <= gi::ConvexPolytope::kScanBelow) continue;
@@ -1280,13 +1285,7 @@ TEST(Proximity, VertexScanIsTheScalarScan) {
   for (int h = 0; h < 200; ++h) {
     g::TriangleMesh hull;
     if (h % 4 == 3) {
-      const int sides = 3 + h % 14;
-      Eigen::Matrix3Xd points(3, 2 * sides);
-      for (int k = 0; k < 2 * sides; ++k) {
-        const double a = 2 * M_PI * (k % sides) / sides;
-        points.col(k) = Eigen::Vector3d(0.01 * std::cos(a), 0.01 * std::sin(a), k < sides ? -0.015 : 0.015);
-      }
-      hull = g::convexHull(points);
+      hull = prismHull(3 + h % 14);
     } else {
       hull = *randomHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), 4 + h % 29).triangleMesh();
     }

@@ -5,9 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
-
-#include <immintrin.h>
 
 namespace graspsynth::geometry::internal {
 namespace {
@@ -213,34 +212,23 @@ int ConvexPolytope::cellOf(const Eigen::Vector3d& d) {
 namespace {
 
 // out[j] = (d_x x_j + d_y y_j) + d_z z_j (Eigen's order for a 3-vector dot: the same values) for
-// the padded coordinate runs of ConvexPolytope::columns; returns the least. AVX2 where the CPU
-// has it (no FMA: the same roundings), else SSE2, four or two at a time.
-__attribute__((target("avx2"))) double dotsAvx2(const double* c, int padded, const Eigen::Vector3d& d, double* out) {
-  const __m256d dx = _mm256_set1_pd(d.x()), dy = _mm256_set1_pd(d.y()), dz = _mm256_set1_pd(d.z());
-  __m256d least = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+// the padded coordinate runs of ConvexPolytope::columns; returns the least (NaNs aside). Four at
+// a time: AVX2 where the CPU has it, else SSE2 two by two (as pivotRows in the quality library;
+// no FMA, the same roundings).
+__attribute__((target_clones("avx2", "default")))
+double vertexDots(const double* c, int padded, double dx, double dy, double dz, double* out) {
+  using V4 = double __attribute__((vector_size(32)));
+  V4 least = V4{} + std::numeric_limits<double>::infinity();
   for (int j = 0; j < padded; j += 4) {
-    const __m256d v = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, _mm256_loadu_pd(c + j)),
-                                                  _mm256_mul_pd(dy, _mm256_loadu_pd(c + padded + j))),
-                                    _mm256_mul_pd(dz, _mm256_loadu_pd(c + 2 * padded + j)));
-    _mm256_storeu_pd(out + j, v);
-    least = _mm256_min_pd(least, v);
+    V4 x, y, z;
+    std::memcpy(&x, c + j, sizeof x);
+    std::memcpy(&y, c + padded + j, sizeof y);
+    std::memcpy(&z, c + 2 * padded + j, sizeof z);
+    const V4 v = (dx * x + dy * y) + dz * z;
+    std::memcpy(out + j, &v, sizeof v);
+    least = least < v ? least : v;
   }
-  alignas(32) double lanes[4];
-  _mm256_store_pd(lanes, least);
-  return std::min(std::min(lanes[0], lanes[1]), std::min(lanes[2], lanes[3]));
-}
-double dotsSse2(const double* c, int padded, const Eigen::Vector3d& d, double* out) {
-  const __m128d dx = _mm_set1_pd(d.x()), dy = _mm_set1_pd(d.y()), dz = _mm_set1_pd(d.z());
-  __m128d least = _mm_set1_pd(std::numeric_limits<double>::infinity());
-  for (int j = 0; j < padded; j += 2) {
-    const __m128d v = _mm_add_pd(_mm_add_pd(_mm_mul_pd(dx, _mm_loadu_pd(c + j)), _mm_mul_pd(dy, _mm_loadu_pd(c + padded + j))),
-                                 _mm_mul_pd(dz, _mm_loadu_pd(c + 2 * padded + j)));
-    _mm_storeu_pd(out + j, v);
-    least = _mm_min_pd(least, v);
-  }
-  alignas(16) double lanes[2];
-  _mm_store_pd(lanes, least);
-  return std::min(lanes[0], lanes[1]);
+  return std::min(std::min(least[0], least[1]), std::min(least[2], least[3]));
 }
 
 }  // namespace
@@ -250,10 +238,8 @@ int ConvexPolytope::lowest(const Eigen::Vector3d& d, int start) const {
   if (n <= kScanBelow) {
     // The first vertex of the least d . x; a NaN value (a NaN d) is never the least: vertex 0
     // then, as the scalar scan gave.
-    static const bool avx2 = __builtin_cpu_supports("avx2");
-    const int padded = static_cast<int>(columns.size() / 3);
     double x[kScanBelow + 4];
-    const double least = avx2 ? dotsAvx2(columns.data(), padded, d, x) : dotsSse2(columns.data(), padded, d, x);
+    const double least = vertexDots(columns.data(), static_cast<int>(columns.size() / 3), d.x(), d.y(), d.z(), x);
     for (int j = 0; j < n; ++j)
       if (x[j] == least) return j;
     return 0;

@@ -33,7 +33,7 @@ struct ConvexPolytope {
   std::vector<int> neighbours;
   std::vector<int> cell_lowest;  ///< descended polytopes: the start for each direction cell
   /// Scanned polytopes: the vertices' x, y, z coordinates in three runs of a multiple of 4
-  /// (padded with vertex 0), for the scan four (AVX2) or two (SSE2) vertices at a time.
+  /// (padded with vertex 0), for the scan's products four (AVX2) or two (SSE2) at a time.
   std::vector<double> columns;
   ConvexPolytope() = default;
   explicit ConvexPolytope(const TriangleMesh& hull);

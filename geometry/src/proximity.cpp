@@ -262,10 +262,9 @@ Shape Shape::convex(const Eigen::Ref<const Eigen::Matrix3Xd>& points) {
         t = std::min(t, (impl->face_offsets[f] - impl->face_normals.col(f).dot(mean)) / a);
     return std::isfinite(t) ? Eigen::Vector3d(mean + t * d) : mean;  // (bounded: always finite)
   };
-  for (int k = 0; k < 3; ++k) {  // eigenvalues ascending: the longest axis last
-    const Eigen::Vector3d d = principal.eigenvectors().col(2 - k);
-    impl->chords[static_cast<std::size_t>(k)] = {boundary(-d), boundary(d)};
-  }
+  for (int k = 0; k < 3; ++k)
+    impl->chords[static_cast<std::size_t>(k)] = {boundary(-principal.eigenvectors().col(k)),
+                                                 boundary(principal.eigenvectors().col(k))};
   std::stable_sort(impl->chords.begin(), impl->chords.end(), [](const auto& a, const auto& b) {
     return (a.second - a.first).squaredNorm() > (b.second - b.first).squaredNorm();
   });
