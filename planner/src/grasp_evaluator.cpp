@@ -328,6 +328,8 @@ GraspEvaluator::GraspEvaluator(const Hand& hand, const geometry::ObjectProximity
     : hand_(hand), object_(object), obstacles_(obstacles), options_(options),
       wrench_options_(wrenchOptionsFor(com, max_radius, options.cone_edges)) {
   validate(options);
+  open_q_ = hand.openJoints();
+  open_poses_ = hand.linkPoses(open_q_);
   const auto& joints = hand.joints();
   body_.resize(hand.links().size());
   for (size_t l = 0; l < body_.size(); ++l) {
@@ -493,6 +495,13 @@ double GraspEvaluator::linkDistanceBound(int link, const std::vector<Eigen::Isom
   return linkDistance(link, X_tcp_link, X_object_tcp, nullptr, nullptr, &hints);
 }
 
+const std::vector<Eigen::Isometry3d>& GraspEvaluator::posesAt(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                              std::vector<Eigen::Isometry3d>& storage) const {
+  if (q.size() == open_q_.size() && q == open_q_) return open_poses_;
+  storage = hand_.linkPoses(q);
+  return storage;
+}
+
 bool GraspEvaluator::planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_link,
                                    const Eigen::Isometry3d& X_object_tcp) const {
   if (!options_.support_plane) return false;
@@ -510,7 +519,8 @@ bool GraspEvaluator::planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_l
 GraspEvaluator::Hit GraspEvaluator::hit(const Eigen::Isometry3d& X_object_tcp,
                                         const Eigen::Ref<const Eigen::VectorXd>& q,
                                         bool with_obstacles, const std::vector<SweptShape>* swept) const {
-  const auto X = hand_.linkPoses(q);
+  std::vector<Eigen::Isometry3d> storage;
+  const std::vector<Eigen::Isometry3d>& X = posesAt(q, storage);
   for (size_t l = 0; l < hand_.links().size(); ++l) {
     const std::vector<LinkShape>& shapes = shapesOf(l);
     for (size_t k = 0; k < shapes.size(); ++k) {
@@ -537,7 +547,8 @@ bool GraspEvaluator::collides(const Eigen::Isometry3d& X_object_tcp,
 bool GraspEvaluator::hitsObstacle(const Eigen::Isometry3d& X_object_tcp,
                                   const Eigen::Ref<const Eigen::VectorXd>& q) const {
   if (!obstacles_) return false;
-  const auto X = hand_.linkPoses(q);
+  std::vector<Eigen::Isometry3d> storage;
+  const std::vector<Eigen::Isometry3d>& X = posesAt(q, storage);
   for (size_t l = 0; l < hand_.links().size(); ++l)
     for (const LinkShape& s : shapesOf(l))
       if (obstacles_->collides(s.shape, X_object_tcp * X[l] * s.X_link_shape)) return true;

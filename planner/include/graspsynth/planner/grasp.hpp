@@ -301,6 +301,10 @@ class GraspEvaluator {
                            const Eigen::Isometry3d& X_object_tcp, std::vector<int>& hints) const;
   bool planeViolated(const std::vector<Eigen::Isometry3d>& X_tcp_link,
                      const Eigen::Isometry3d& X_object_tcp) const;
+  /// The link poses at actuated values q: the open hand's computed once (every open-hand check
+  /// is at them), others into `storage`.
+  const std::vector<Eigen::Isometry3d>& posesAt(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                std::vector<Eigen::Isometry3d>& storage) const;
   /// The shapes this evaluator closes and checks for link l (options.exact_shapes).
   const std::vector<LinkShape>& shapesOf(std::size_t l) const {
     return options_.exact_shapes ? hand_.links()[l].shapes : hand_.links()[l].search_shapes;
@@ -324,6 +328,8 @@ class GraspEvaluator {
   // Opposed prismatic pairs (parallel jaws with a mimic finger): re-centred after closing.
   struct Pair { int mover_a, mover_b, actuated, joint_a, joint_b; Eigen::Vector3d axis_tcp; };
   std::vector<Pair> pairs_;
+  Eigen::VectorXd open_q_;                     // the hand's open actuated values
+  std::vector<Eigen::Isometry3d> open_poses_;  // and its link poses there
 };
 
 }  // namespace graspsynth::planner
