@@ -1310,6 +1310,41 @@ TEST(Proximity, VertexScanIsTheScalarScan) {
   EXPECT_GT(ties, 50);  // the prisms' caps along +-z
 }
 
+// A hull's least d . x (ConvexPolytope::least) and its support (Shape::support, the largest):
+// exactly Eigen's minCoeff / maxCoeff of the products for scanned hulls (4-32 vertices), the
+// minimum to rounding for descended ones (40-300), over random hulls, prisms (tied caps) and
+// random and axis directions; the sweeps' and collision tests' extents (rotatedExtent) use it.
+TEST(Proximity, LeastProductIsTheVertexMinimum) {
+  namespace gi = graspsynth::geometry::internal;
+  std::mt19937_64 rng(35);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  int scanned = 0, descended = 0;
+  for (int h = 0; h < 120; ++h) {
+    const int count = h < 60 ? 4 + h % 29 : 40 + 4 * (h - 60);
+    const g::Shape shape = h % 5 == 4 ? g::Shape::convex(prismHull(count / 2 + 2).vertices)
+                           : h < 60  ? randomHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), count)
+                                     : ellipsoidHull(rng, Eigen::Vector3d(0.01, 0.003, 0.02), count);
+    const gi::ConvexPolytope polytope(*shape.triangleMesh());
+    const bool scan = polytope.vertices.cols() <= gi::ConvexPolytope::kScanBelow;
+    (scan ? scanned : descended) += 1;
+    std::vector<Eigen::Vector3d> directions{Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitZ(),
+                                            Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY()};
+    for (int k = 0; k < 100; ++k) directions.emplace_back(n01(rng), n01(rng), n01(rng));
+    for (const Eigen::Vector3d& d : directions) {
+      const Eigen::RowVectorXd x = d.transpose() * polytope.vertices;
+      const double tol = scan ? 0.0 : 1e-14 * d.norm() * polytope.vertices.cwiseAbs().maxCoeff();
+      const double least = polytope.least(d);
+      ASSERT_GE(least, x.minCoeff()) << "hull " << h << " d " << d.transpose();
+      ASSERT_LE(least, x.minCoeff() + tol) << "hull " << h << " d " << d.transpose();
+      const double support = shape.support(d);
+      ASSERT_LE(support, x.maxCoeff()) << "hull " << h << " d " << d.transpose();
+      ASSERT_GE(support, x.maxCoeff() - tol) << "hull " << h << " d " << d.transpose();
+    }
+  }
+  EXPECT_GE(scanned, 50);
+  EXPECT_GE(descended, 50);
+}
+
 // The any-hit ray query (collides' chords) against every triangle: true exactly when the nearest
 // crossing is within the length, over 3000 random segments about the mug (lengths 0 to 10 cm).
 TEST(Proximity, RayCrossesMatchesBruteForce) {

@@ -265,6 +265,14 @@ int ConvexPolytope::lowest(const Eigen::Vector3d& d, int start) const {
   return at;
 }
 
+double ConvexPolytope::least(const Eigen::Vector3d& d) const {
+  if (vertices.cols() <= kScanBelow) {
+    double x[kScanBelow + 4];
+    return vertexDots(columns.data(), static_cast<int>(columns.size() / 3), d.x(), d.y(), d.z(), x);
+  }
+  return d.dot(vertices.col(lowest(d)));
+}
+
 bool sweepConvexTriangle(const ConvexPolytope& polytope, const Eigen::Vector3d& u,
                          const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                          const Eigen::Vector3d& e2, double s_start, double s_max,
@@ -323,7 +331,6 @@ FaceSweep::FaceSweep(const ConvexPolytope& polytope, const Eigen::Matrix3Xd& nor
     : polytope_(polytope), u_(u), tolerance_(tolerance) {
   const Eigen::Index nf = normals.cols();
   if (polytope.vertices.cols() > ConvexPolytope::kScanBelow || nf > kMaxFaces) return;
-  for (Faces* f : {&nx_, &ny_, &nz_, &b_, &inv_a_, &tol_inv_a_}) f->resize(nf);
   int k = 0;
   for (int group = 0; group < 3; ++group) {
     for (Eigen::Index f = 0; f < nf; ++f) {
@@ -339,7 +346,56 @@ FaceSweep::FaceSweep(const ConvexPolytope& polytope, const Eigen::Matrix3Xd& nor
     if (group == 1) leaving_ = k;
   }
   count_ = k;
+  padded_ = (k + 3) / 4 * 4;
+  for (; k < padded_; ++k) nx_[k] = ny_[k] = nz_[k] = b_[k] = inv_a_[k] = tol_inv_a_[k] = 0.0;
 }
+
+namespace {
+
+// For face planes in runs of `padded` (a multiple of 4) and three points w: g = the least
+// n . w - b (Eigen's order of the products: the values of the expression it replaces), exact =
+// g / a (by the reciprocals) and t = exact - tolerance / a. Four at a time: AVX2 where the CPU
+// has it, else SSE2 two by two (as vertexDots; no FMA).
+__attribute__((target_clones("avx2", "default")))
+void faceTimes(const double* nx, const double* ny, const double* nz, const double* b, const double* inv_a,
+               const double* tol_inv_a, int padded, const Eigen::Vector3d* w, double* g, double* exact,
+               double* t) {
+  using V4 = double __attribute__((vector_size(32)));
+  for (int j = 0; j < padded; j += 4) {
+    V4 x, y, z, bj, ij, tij;
+    std::memcpy(&x, nx + j, sizeof x);
+    std::memcpy(&y, ny + j, sizeof y);
+    std::memcpy(&z, nz + j, sizeof z);
+    std::memcpy(&bj, b + j, sizeof bj);
+    std::memcpy(&ij, inv_a + j, sizeof ij);
+    std::memcpy(&tij, tol_inv_a + j, sizeof tij);
+    V4 least = (x * w[0].x() + y * w[0].y()) + z * w[0].z();
+    for (int k = 1; k < 3; ++k) {
+      const V4 d = (x * w[k].x() + y * w[k].y()) + z * w[k].z();
+      least = least < d ? least : d;
+    }
+    const V4 gj = least - bj;
+    const V4 ej = gj * ij;
+    const V4 tj = ej - tij;
+    std::memcpy(g + j, &gj, sizeof gj);
+    std::memcpy(exact + j, &ej, sizeof ej);
+    std::memcpy(t + j, &tj, sizeof tj);
+  }
+}
+
+double maxOf(const double* x, int from, int to) {
+  double m = -std::numeric_limits<double>::infinity();
+  for (int i = from; i < to; ++i) m = std::max(m, x[i]);
+  return m;
+}
+
+double minOf(const double* x, int from, int to) {
+  double m = std::numeric_limits<double>::infinity();
+  for (int i = from; i < to; ++i) m = std::min(m, x[i]);
+  return m;
+}
+
+}  // namespace
 
 FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                                       const Eigen::Vector3d& e2, double s_max, double& s,
@@ -355,31 +411,29 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
   if (count_ < 0) return Result::kUnknown;
   const double s_given = s;
   double lower = s, lower_tol = s, upper_tol = s_max;
-  Faces g, exact, t;
+  alignas(32) double g[kMaxFaces], exact[kMaxFaces], t[kMaxFaces];
   // The first face in [from, to) where `values` holds `value` (one of them does).
-  auto face = [](const Faces& values, int from, int to, double value) {
+  auto face = [](const double* values, int from, int to, double value) {
     int i = from;
     while (i + 1 < to && values[i] != value) ++i;
     return i;
   };
   if (count_ > 0) {  // (else a polytope of no faces: a point cloud's hull of one point, say)
-    g = (nx_ * w[0].x() + ny_ * w[0].y() + nz_ * w[0].z())
-            .min(nx_ * w[1].x() + ny_ * w[1].y() + nz_ * w[1].z())
-            .min(nx_ * w[2].x() + ny_ * w[2].y() + nz_ * w[2].z()) - b_;
-    exact = g * inv_a_;       // the times the planes are reached (entering) or left (leaving)
-    t = exact - tol_inv_a_;   // the same within the tolerance
+    // exact: the times the planes are reached (entering) or left (leaving); t: the same within
+    // the tolerance.
+    faceTimes(nx_, ny_, nz_, b_, inv_a_, tol_inv_a_, padded_, w, g, exact, t);
     const int n_in = entering_, n_out = leaving_ - entering_, n_par = count_ - leaving_;
-    if (n_par > 0 && g.tail(n_par).maxCoeff() > tol) {
+    if (n_par > 0 && maxOf(g, leaving_, count_) > tol) {
       if (separating) {
-        const int i = face(g, leaving_, count_, g.tail(n_par).maxCoeff());
+        const int i = face(g, leaving_, count_, maxOf(g, leaving_, count_));
         *separating = -Eigen::Vector3d(nx_[i], ny_[i], nz_[i]);
       }
       return Result::kNone;
     }
-    if (n_out > 0) upper_tol = std::min(upper_tol, t.segment(entering_, n_out).minCoeff());
+    if (n_out > 0) upper_tol = std::min(upper_tol, minOf(t, entering_, leaving_));
     if (n_in > 0) {
-      lower = std::max(lower, exact.head(n_in).maxCoeff());
-      lower_tol = std::max(lower_tol, t.head(n_in).maxCoeff());
+      lower = std::max(lower, maxOf(exact, 0, n_in));
+      lower_tol = std::max(lower_tol, maxOf(t, 0, n_in));
     }
     if (lower_tol > upper_tol) {
       if (separating && lower_tol > s_max && lower_tol > s_given) {  // one face's plane: that one
@@ -426,9 +480,8 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
         nx_[f] * w[j].x() + ny_[f] * w[j].y() + nz_[f] * w[j].z())
       j = k;
   const Eigen::Vector3d p = w[j] - lower * u_;
-  const Faces outside = nx_ * p.x() + ny_ * p.y() + nz_ * p.z() - b_;
   for (int i = 0; i < count_; ++i)
-    if (i != f && outside[i] > tol) return Result::kUnknown;
+    if (i != f && nx_[i] * p.x() + ny_[i] * p.y() + nz_[i] * p.z() - b_[i] > tol) return Result::kUnknown;
   s = lower;
   return Result::kContact;
 }

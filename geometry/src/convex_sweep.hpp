@@ -40,6 +40,10 @@ struct ConvexPolytope {
   /// Index of a vertex minimising d . x, descending from `start` (< 0: from d's cell's vertex;
   /// scanned: the first such).
   int lowest(const Eigen::Vector3d& d, int start = -1) const;
+  /// min d . x over the vertices: scanned polytopes, the scan's least product, exactly Eigen's
+  /// (d.transpose() * vertices).minCoeff() (the products in its order, no FMA); descended ones,
+  /// d . x at the vertex lowest() descends to (the minimum, to rounding).
+  double least(const Eigen::Vector3d& d) const;
 
  private:
   static int cellOf(const Eigen::Vector3d& d);  // -1 for a zero or non-finite d
@@ -97,10 +101,11 @@ class FaceSweep {
   const double tolerance_;
   // Face planes by the sign of a = n . u: entering (a > 0) in [0, entering_), leaving (a < 0)
   // in [entering_, leaving_), parallel ones in [leaving_, count_); 1 / a and tolerance / a for
-  // the first two groups.
-  using Faces = Eigen::Array<double, Eigen::Dynamic, 1, 0, kMaxFaces, 1>;
-  int entering_ = 0, leaving_ = 0, count_ = -1;  // count_ < 0: no face test
-  Faces nx_, ny_, nz_, b_, inv_a_, tol_inv_a_;
+  // the first two groups. Runs of padded_ (count_ rounded up to 4; zeros beyond count_) for the
+  // four-at-a-time products.
+  int entering_ = 0, leaving_ = 0, count_ = -1, padded_ = 0;  // count_ < 0: no face test
+  alignas(32) double nx_[kMaxFaces], ny_[kMaxFaces], nz_[kMaxFaces], b_[kMaxFaces], inv_a_[kMaxFaces],
+      tol_inv_a_[kMaxFaces];
 };
 
 /// Whether the polytope and the closed triangle intersect or come within `tolerance` (the ray

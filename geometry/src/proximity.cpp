@@ -149,7 +149,7 @@ struct Shape::Impl {
       case Type::Sphere: return radius * d.norm();
       case Type::Capsule: return radius * d.norm() + half_length * std::abs(d.z());
       case Type::Cylinder: return radius * std::hypot(d.x(), d.y()) + half_length * std::abs(d.z());
-      case Type::Convex:
+      case Type::Convex: return -polytope.least(-d);
       case Type::Mesh: return (d.transpose() * triangle_mesh.vertices).maxCoeff();
     }
     return 0.0;
@@ -380,15 +380,15 @@ bool withFclShape(const Shape::Impl& si, F&& f) {
 // (a few dozen vertices visited instead of all: a Franka palm's 102), smaller hulls and meshes in
 // one pass over their vertices (R v), others by their support function.
 void rotatedExtent(const Shape::Impl& si, const Eigen::Matrix3d& R, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
-  if (si.type == Shape::Type::Convex && si.polytope.vertices.cols() > internal::ConvexPolytope::kScanBelow) {
+  if (si.type == Shape::Type::Convex) {
     for (int i = 0; i < 3; ++i) {
       const Eigen::Vector3d d = R.row(i).transpose();
-      lo[i] = d.dot(si.polytope.vertices.col(si.polytope.lowest(d)));
-      hi[i] = d.dot(si.polytope.vertices.col(si.polytope.lowest(-d)));
+      lo[i] = si.polytope.least(d);
+      hi[i] = -si.polytope.least(-d);
     }
     return;
   }
-  if (si.type == Shape::Type::Convex || si.type == Shape::Type::Mesh) {
+  if (si.type == Shape::Type::Mesh) {
     const Eigen::Matrix3Xd& V = si.triangle_mesh.vertices;
     lo = hi = R * V.col(0);
     for (Eigen::Index j = 1; j < V.cols(); ++j) {
