@@ -331,14 +331,19 @@ FaceSweep::FaceSweep(const ConvexPolytope& polytope, const Eigen::Matrix3Xd& nor
     : polytope_(polytope), u_(u), tolerance_(tolerance) {
   const Eigen::Index nf = normals.cols();
   if (polytope.vertices.cols() > ConvexPolytope::kScanBelow || nf > kMaxFaces) return;
+  double a_of[kMaxFaces];
+  int group_of[kMaxFaces];
+  for (Eigen::Index f = 0; f < nf; ++f) {
+    const double a = a_of[f] = normals.col(f).dot(u);
+    group_of[f] = a > 1e-12 ? 0 : a < -1e-12 ? 1 : 2;
+  }
   int k = 0;
   for (int group = 0; group < 3; ++group) {
     for (Eigen::Index f = 0; f < nf; ++f) {
-      const double a = normals.col(f).dot(u);
-      if ((a > 1e-12 ? 0 : a < -1e-12 ? 1 : 2) != group) continue;
+      if (group_of[f] != group) continue;
       nx_[k] = normals(0, f), ny_[k] = normals(1, f), nz_[k] = normals(2, f);
       b_[k] = offsets[f];
-      inv_a_[k] = group < 2 ? 1.0 / a : 0.0;
+      inv_a_[k] = group < 2 ? 1.0 / a_of[f] : 0.0;
       tol_inv_a_[k] = tolerance * inv_a_[k];
       ++k;
     }
