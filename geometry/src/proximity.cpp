@@ -376,9 +376,9 @@ bool withFclShape(const Shape::Impl& si, F&& f) {
 }
 
 // The extent of the shape rotated by R (its frame's origin fixed) along the object frame's axes:
-// hulls of more than ConvexPolytope::kScanBelow vertices by descent to their six extreme vertices
-// (a few dozen vertices visited instead of all: a Franka palm's 102), smaller hulls and meshes in
-// one pass over their vertices (R v), others by their support function.
+// hulls by ConvexPolytope::least along the six directions (the vectorised scan up to kScanBelow
+// vertices, descent to the extreme vertices above: a few dozen visited instead of a Franka palm's
+// 102), meshes in one pass over their vertices (R v), others by their support function.
 void rotatedExtent(const Shape::Impl& si, const Eigen::Matrix3d& R, Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
   if (si.type == Shape::Type::Convex) {
     for (int i = 0; i < 3; ++i) {
