@@ -627,6 +627,12 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
           if (axis.separates(Eigen::Vector3d::Zero(), v0, e1, e2, 0.0, kConvexSweepTolerance)) return;
           hit = internal::convexTouchesTriangle(si.polytope, Rt * (v0 - c), Rt * e1, Rt * e2,
                                                 kConvexSweepTolerance, axis.slot());
+        } else if (si.type == Shape::Type::Box) {
+          // Separating axes, exact (a sweep of zero length: the 13 axes at the start), in place
+          // of libccd's GJK (2.5x the instructions per triangle).
+          double s;
+          hit = internal::sweepBoxTriangle(si.half_extents, Eigen::Vector3d::UnitX(), Rt * (v0 - c),
+                                           Rt * e1, Rt * e2, 0.0, s);
         } else {
           hit = withFclShape(si, [&](const auto& fs) {
             return solver.shapeTriangleIntersect(fs, X_object_shape, vertex(impl_->mesh, t, 0),
