@@ -419,7 +419,15 @@ struct PlacedShape {
     Rt = R.transpose();
     abs_Rt = Rt.cwiseAbs();
     Eigen::Vector3d vmin, vmax;
-    rotatedExtent(si, R, vmin, vmax);
+    // Large hulls (a palm), placed once per collision test: the object-frame box of their
+    // enclosing box (cheaper than six descents, a little looser: the bounds stay sound).
+    if (si.type == Shape::Type::Convex && si.polytope.vertices.cols() > internal::ConvexPolytope::kScanBelow) {
+      const Eigen::Vector3d centre = R * si.box_centre, half = (R * si.box_axes).cwiseAbs() * si.box_half;
+      vmin = centre - half;
+      vmax = centre + half;
+    } else {
+      rotatedExtent(si, R, vmin, vmax);
+    }
     hi.head<3>() = t + vmax;
     lo.head<3>() = t + vmin;
     const Eigen::Vector3d c = Rt * t;
