@@ -663,8 +663,10 @@ TEST(Proximity, ConvexSweepMatchesCollisionChecks) {
 // larger than the hull, swept towards each other: a contact it proves is GJK's to 1e-7 m (GJK
 // stops within 1e-9 m of the polytope, earlier on grazing motions), never before GJK's, free
 // 1e-6 m before it and within the tolerance at it; a miss it proves is GJK's, and the plane it
-// reports separates; an undecided triangle gets a lower bound of GJK's contact. All three
-// outcomes occur, contacts through the triangle's normal and through the polytope's faces.
+// reports separates; an undecided triangle gets a lower bound of GJK's contact, and the edges'
+// programs (FaceSweep::edges, what the sweep runs before GJK) settle it: GJK's contact to 1e-7 m
+// and within the tolerance at it, or GJK's miss. All three outcomes occur, contacts through the
+// triangle's normal and through the polytope's faces, the edges' contacts and misses.
 TEST(Proximity, FaceSweepAgreesWithGjk) {
   namespace gi = graspsynth::geometry::internal;
   using Result = gi::FaceSweep::Result;
@@ -673,6 +675,7 @@ TEST(Proximity, FaceSweepAgreesWithGjk) {
   std::normal_distribution<double> n01(0.0, 1.0);
   const double tol = g::kConvexSweepTolerance;
   int contacts = 0, misses = 0, unknown = 0, by_triangle = 0;
+  int edge_contacts = 0, edge_misses = 0, edges_unsettled = 0;
   for (int q = 0; q < 4000; ++q) {
     const Eigen::Vector3d sigma(0.003 + 0.02 * u01(rng), 0.001 + 0.01 * u01(rng), 0.005 + 0.03 * u01(rng));
     const int count = 6 + static_cast<int>(rng() % 27);
@@ -738,20 +741,41 @@ TEST(Proximity, FaceSweepAgreesWithGjk) {
           EXPECT_TRUE(axis.separates(u, v[0], e1, e2, s_max, tol)) << q;
         }
         break;
-      case Result::kUnknown:
+      case Result::kUnknown: {
         ++unknown;
         if (gjk) {
           EXPECT_LE(s, gjk_s + 1e-12) << q;
         }
+        // The edges' programs settle what classify left: GJK's contact to 1e-7 m, or its miss.
+        double se = s;
+        const Result r = faces.edges(v[0], e1, e2, s_max, se);
+        if (r == Result::kUnknown) {
+          ++edges_unsettled;
+          break;
+        }
+        if (r == Result::kContact) {
+          ++edge_contacts;
+          ASSERT_TRUE(gjk) << q << " edges: " << se;
+          EXPECT_NEAR(se, gjk_s, 1e-7) << q;
+          EXPECT_LE(gi::convexTriangleDistance(polytope, v[0] - se * u, e1, e2, on_p, on_t), tol * (1 + 1e-6)) << q;
+        } else {
+          ++edge_misses;
+          EXPECT_TRUE(!gjk || gjk_s >= s_max - 1e-7) << q << " GJK: " << gjk_s;
+        }
         break;
+      }
     }
   }
+  EXPECT_GT(edge_contacts, 500);
+  EXPECT_GT(edge_misses, 100);
+  EXPECT_LE(edges_unsettled, 5);
   EXPECT_GT(contacts, 300);
   EXPECT_GT(misses, 300);
   EXPECT_GT(unknown, 100);
   EXPECT_GT(by_triangle, 20);
   EXPECT_GT(contacts - by_triangle, 100);
-  std::printf("face sweep: %d contacts (%d by the triangle's normal), %d misses, %d undecided\n", contacts, by_triangle, misses, unknown);
+  std::printf("face sweep: %d contacts (%d by the triangle's normal), %d misses, %d undecided (edges: %d contacts, %d misses, %d unsettled)\n",
+              contacts, by_triangle, misses, unknown, edge_contacts, edge_misses, edges_unsettled);
 }
 
 // A square grid of n x n cells of side h at z = 0, two triangles per cell; every fifth vertex

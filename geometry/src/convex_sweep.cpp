@@ -388,6 +388,28 @@ void faceTimes(const double* nx, const double* ny, const double* nz, const doubl
   }
 }
 
+// For face planes in runs of `padded` and three points w: out[j][k] = (n_k . w_j - b_k) / a_k (by the
+// reciprocals; 0 where inv_a is 0), the time point j reaches plane k (classify's exact, per
+// point). Four at a time as faceTimes.
+__attribute__((target_clones("avx2", "default")))
+void pointFaceTimes(const double* nx, const double* ny, const double* nz, const double* b, const double* inv_a,
+                    int padded, const Eigen::Vector3d* w, double (*out)[FaceSweep::kMaxFaces]) {
+  using V4 = double __attribute__((vector_size(32)));
+  for (int j = 0; j < padded; j += 4) {
+    V4 x, y, z, bj, ij;
+    std::memcpy(&x, nx + j, sizeof x);
+    std::memcpy(&y, ny + j, sizeof y);
+    std::memcpy(&z, nz + j, sizeof z);
+    std::memcpy(&bj, b + j, sizeof bj);
+    std::memcpy(&ij, inv_a + j, sizeof ij);
+    for (int k = 0; k < 3; ++k) {
+      const V4 g = ((x * w[k].x() + y * w[k].y()) + z * w[k].z()) - bj;
+      const V4 t = g * ij;
+      std::memcpy(out[k] + j, &t, sizeof t);
+    }
+  }
+}
+
 double maxOf(const double* x, int from, int to) {
   double m = -std::numeric_limits<double>::infinity();
   for (int i = from; i < to; ++i) m = std::max(m, x[i]);
@@ -488,6 +510,185 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
   for (int i = 0; i < count_; ++i)
     if (i != f && nx_[i] * p.x() + ny_[i] * p.y() + nz_[i] * p.z() - b_[i] > tol) return Result::kUnknown;
   s = lower;
+  return Result::kContact;
+}
+
+namespace {
+
+// A line over an edge's parameter sigma: p + q sigma.
+struct Line {
+  double p, q;
+  double at(double sigma) const { return p + q * sigma; }
+};
+
+// Lines over one edge (sigma in [0, 1] from its first vertex to its second): the time must be
+// at least every line of `in` (and `floor`) and at most every line of `out` (and `ceiling`).
+struct EdgeLines {
+  const double* in_p;
+  const double* in_q;
+  int n_in;
+  const double* out_p;
+  const double* out_q;
+  int n_out;
+  double floor, ceiling;
+
+  // The active line of the lower envelope L (the largest) at sigma: of ties the steepest when
+  // `right` (L's right derivative), else the least steep.
+  Line lower(double sigma, bool right) const {
+    Line best{floor, 0.0};
+    double v = floor;
+    for (int k = 0; k < n_in; ++k) {
+      const double x = in_p[k] + in_q[k] * sigma;
+      if (x > v || (x == v && (right ? in_q[k] > best.q : in_q[k] < best.q))) v = x, best = Line{in_p[k], in_q[k]};
+    }
+    return best;
+  }
+  // The active line of the upper envelope U (the least) at sigma: of ties the least steep when
+  // `right`, else the steepest.
+  Line upper(double sigma, bool right) const {
+    Line best{ceiling, 0.0};
+    double v = ceiling;
+    for (int k = 0; k < n_out; ++k) {
+      const double x = out_p[k] + out_q[k] * sigma;
+      if (x < v || (x == v && (right ? out_q[k] < best.q : out_q[k] > best.q))) v = x, best = Line{out_p[k], out_q[k]};
+    }
+    return best;
+  }
+  // The active line of D = L - U (convex: the largest of the differences of pairs).
+  Line gap(double sigma, bool right) const {
+    const Line l = lower(sigma, right), u = upper(sigma, right);
+    return Line{l.p - u.p, l.q - u.q};
+  }
+};
+
+// Far below the sweep tolerance [m]: how far above a supporting line a convex function may be
+// taken as on it.
+constexpr double kLineSlack = 1e-15;
+
+// The least of a convex piecewise-linear function f on [lo, hi], f given by piece(sigma, right):
+// the line of f active at sigma (of ties, f's right or left derivative's). Kelley's cutting
+// planes in one dimension: the supporting lines at the ends of a bracket of the minimiser meet
+// at the next point; each point either is the minimum (f there on those lines) or brings a new
+// line. False when it has not settled in 100 steps.
+template <class Piece>
+bool minimizeConvex(Piece&& piece, double lo, double hi, double& at, double& value) {
+  Line a = piece(lo, true);
+  if (a.q >= 0) return at = lo, value = a.at(lo), true;
+  Line b = piece(hi, false);
+  if (b.q <= 0) return at = hi, value = b.at(hi), true;
+  double sa = lo, sb = hi;
+  for (int it = 0; it < 100; ++it) {
+    const double x = std::clamp((b.p - a.p) / (a.q - b.q), sa, sb);  // a.q < 0 < b.q
+    const double tangent = std::max(a.at(x), b.at(x));
+    const Line r = piece(x, true);
+    const double fx = r.at(x);
+    if (fx <= tangent + kLineSlack) return at = x, value = fx, true;
+    if (r.q < 0) {
+      if (!(x > sa)) return at = x, value = fx, true;  // no progress: the bracket is a point to rounding
+      a = r, sa = x;
+      continue;
+    }
+    const Line l = piece(x, false);
+    if (l.q <= 0) return at = x, value = fx, true;  // 0 in the subdifferential
+    if (!(x < sb)) return at = x, value = fx, true;
+    b = l, sb = x;
+  }
+  return false;
+}
+
+}  // namespace
+
+FaceSweep::Result FaceSweep::edges(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                                   const Eigen::Vector3d& e2, double s_max, double& s) const {
+  if (count_ < 0) return Result::kUnknown;
+  const Eigen::Vector3d w[3] = {v0, v0 + e1, v0 + e2};
+  const double tol = tolerance_;
+  // tau[j][k]: the time vertex j reaches face k's plane (moving into it, k < entering_; out of
+  // it, k < leaving_), as classify's exact; parallel faces: n . w - b - tol (<= 0: within the
+  // tolerance of the inner side at all times).
+  alignas(32) double tau[3][kMaxFaces];
+  pointFaceTimes(nx_, ny_, nz_, b_, inv_a_, padded_, w, tau);
+  for (int j = 0; j < 3; ++j)
+    for (int k = leaving_; k < count_; ++k)
+      tau[j][k] = ((nx_[k] * w[j].x() + ny_[k] * w[j].y()) + nz_[k] * w[j].z()) - b_[k] - tol;
+  static constexpr int kEdge[3][2] = {{0, 1}, {1, 2}, {2, 0}};
+  // A lower bound of each edge's contact, the latest of the faces' earliest times over it (the
+  // edges in its order: an early contact found first prunes the others).
+  double bound[3] = {s, s, s};
+  for (int k = 0; k < entering_; ++k)
+    for (int e = 0; e < 3; ++e) bound[e] = std::max(bound[e], std::min(tau[kEdge[e][0]][k], tau[kEdge[e][1]][k]));
+  int order[3] = {0, 1, 2};
+  std::sort(order, order + 3, [&](int x, int y) { return bound[x] < bound[y]; });
+  alignas(32) double slope[kMaxFaces];
+  double best = std::numeric_limits<double>::infinity();
+  const double floor = s;
+  for (const int e : order) {
+    if (bound[e] > std::min(s_max, best)) break;
+    const int i = kEdge[e][0], j = kEdge[e][1];
+    // The edge's parameter range inside the parallel faces' planes.
+    double lo = 0.0, hi = 1.0;
+    for (int k = leaving_; k < count_ && lo <= hi; ++k) {
+      const double ci = tau[i][k], cj = tau[j][k];
+      if (ci <= 0 && cj <= 0) continue;
+      if (ci > 0 && cj > 0) lo = 2.0;  // wholly outside
+      else if (ci > 0) lo = std::max(lo, ci / (ci - cj));
+      else hi = std::min(hi, ci / (ci - cj));
+    }
+    if (!(lo <= hi)) continue;
+    for (int k = 0; k < leaving_; ++k) slope[k] = tau[j][k] - tau[i][k];
+    const EdgeLines lines{tau[i], slope, entering_, tau[i] + entering_, slope + entering_,
+                          leaving_ - entering_, floor, std::numeric_limits<double>::infinity()};
+    // The contact's time does not depend on s_max or the other edges (the sweep takes the lowest
+    // index of equal times whatever the order it meets triangles in); they only prune.
+    const double ceiling = std::min(s_max, best);
+    double at = 0, value = 0;
+    if (!minimizeConvex([&](double x, bool right) { return lines.lower(x, right); }, lo, hi, at, value))
+      return Result::kUnknown;
+    if (value > ceiling) continue;  // no earlier contact on this edge
+    Line d = lines.gap(at, true);
+    if (d.at(at) > 0) {
+      // Where the earliest entry is, the edge passes outside the polytope: the earliest time it
+      // is inside is where L = U on the side of D's least (L grows away from its own least).
+      double at_d = 0, least_d = 0;
+      if (!minimizeConvex([&](double x, bool right) { return lines.gap(x, right); }, lo, hi, at_d, least_d))
+        return Result::kUnknown;
+      if (least_d > 0) continue;  // the edge never comes inside
+      // Newton from the side where D > 0: the supporting line's root never passes D's root.
+      const bool right = at_d > at;
+      double x = at;
+      int it = 0;
+      for (; it < 100; ++it) {
+        d = lines.gap(x, right);
+        const double dx = d.at(x);
+        if (dx <= kLineSlack) break;
+        if (right ? !(d.q < 0) : !(d.q > 0)) return Result::kUnknown;
+        const double next = right ? std::min(at_d, x - dx / d.q) : std::max(at_d, x - dx / d.q);
+        if (next == x) break;  // at the root to rounding
+        x = next;
+      }
+      if (it == 100) return Result::kUnknown;
+      at = x;
+      value = lines.lower(x, right).at(x);
+      if (value > ceiling) continue;
+    }
+    best = std::min(best, value);
+  }
+  // Inside the triangle: the polytope's vertex leading along the triangle's normal, where it
+  // reaches the plane (classify's test, which it skips where a face bound is as late).
+  const Eigen::Vector3d m = e1.cross(e2);
+  const double mu = m.dot(u_), mn = m.norm();
+  if (std::abs(mu) > 1e-12 * mn) {
+    const Eigen::Vector3d n = mu < 0 ? Eigen::Vector3d(-m) : m;
+    const Eigen::Vector3d lead = polytope_.vertices.col(polytope_.lowest(-n, 0));
+    const double lower_tri = (n.dot(v0) - n.dot(lead)) / std::abs(mu);
+    const Eigen::Vector3d q = lead + lower_tri * u_;
+    // (Not before the lower bound, less rounding: the vertex then crossed the plane outside.)
+    if (lower_tri >= floor - tol && lower_tri < best && e1.cross(q - w[0]).dot(m) >= 0 &&
+        (e2 - e1).cross(q - w[1]).dot(m) >= 0 && (-e2).cross(q - w[2]).dot(m) >= 0)
+      best = lower_tri;
+  }
+  if (!(best <= s_max)) return Result::kNone;
+  s = std::max(floor, best);
   return Result::kContact;
 }
 

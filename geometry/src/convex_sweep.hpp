@@ -94,6 +94,19 @@ class FaceSweep {
   /// SeparatingAxis); kUnknown with a lower bound of the contact in s, not below the one given.
   Result classify(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
                   double s_max, double& s, Eigen::Vector3d* separating = nullptr) const;
+  /// The first contact, in [s, s_max], of the triangle's three edges (vertices included) with
+  /// the polytope, and of its inside with the polytope's leading vertex along the triangle's
+  /// normal: exact where classify leaves the triangle undecided (a first contact inside the
+  /// triangle is that vertex's; anywhere else it is on an edge). Per edge a linear program in
+  /// (edge parameter, time): each face plane gives a line over the edge that the time must be
+  /// above (faces the edge moves into) or below (faces it moves out of); its least feasible time
+  /// by cutting planes over the edge, then Newton's steps where the earliest entry lies outside
+  /// the polytope. Parallel faces (and only they) count within the tolerance. `s` in: a lower
+  /// bound (classify's); out: the contact (kContact; its time depends on the triangle and the
+  /// sweep, not on s_max), or kNone when there is none by s_max; kUnknown when a program did not
+  /// settle (numerical trouble: GJK's turn).
+  Result edges(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+               double s_max, double& s) const;
 
  private:
   const ConvexPolytope& polytope_;

@@ -982,6 +982,11 @@ std::optional<SweepHit> ObjectProximity::sweep(const Shape& shape,
             case internal::FaceSweep::Result::kNone: return false;
             case internal::FaceSweep::Result::kUnknown: break;
           }
+          switch (faces->edges(a, b1, b2, best, t)) {  // t: classify's bound in, the contact out
+            case internal::FaceSweep::Result::kContact: return t <= best;
+            case internal::FaceSweep::Result::kNone: return false;
+            case internal::FaceSweep::Result::kUnknown: break;
+          }
           return internal::sweepConvexTriangle(si.polytope, u_shape, a, b1, b2,
                                                t, best, kConvexSweepTolerance, t, axis.slot());
         });
