@@ -570,11 +570,12 @@ constexpr double kLineSlack = 1e-15;
 // planes in one dimension: the supporting lines at the ends of a bracket of the minimiser meet
 // at the next point; each point either is the minimum (f there on those lines) or brings a new
 // line. False when it has not settled in 100 steps.
+// `ends`, when given: lines of f active at lo and at hi (any of ties: the steps below stay sound).
 template <class Piece>
-bool minimizeConvex(Piece&& piece, double lo, double hi, double& at, double& value) {
-  Line a = piece(lo, true);
+bool minimizeConvex(Piece&& piece, double lo, double hi, double& at, double& value, const Line* ends = nullptr) {
+  Line a = ends ? ends[0] : piece(lo, true);
   if (a.q >= 0) return at = lo, value = a.at(lo), true;
-  Line b = piece(hi, false);
+  Line b = ends ? ends[1] : piece(hi, false);
   if (b.q <= 0) return at = hi, value = b.at(hi), true;
   double sa = lo, sb = hi;
   for (int it = 0; it < 100; ++it) {
@@ -617,6 +618,14 @@ FaceSweep::Result FaceSweep::edges(const Eigen::Vector3d& v0, const Eigen::Vecto
   double bound[3] = {s, s, s};
   for (int k = 0; k < entering_; ++k)
     for (int e = 0; e < 3; ++e) bound[e] = std::max(bound[e], std::min(tau[kEdge[e][0]][k], tau[kEdge[e][1]][k]));
+  // Each vertex's entry time, the latest face it moves into (-1: the floor): L's active lines at
+  // the ends of the edges the parallel faces do not shorten.
+  int entry[3] = {-1, -1, -1};
+  for (int j = 0; j < 3; ++j) {
+    double v = s;
+    for (int k = 0; k < entering_; ++k)
+      if (tau[j][k] > v) v = tau[j][k], entry[j] = k;
+  }
   int order[3] = {0, 1, 2};
   std::sort(order, order + 3, [&](int x, int y) { return bound[x] < bound[y]; });
   alignas(32) double slope[kMaxFaces];
@@ -642,7 +651,12 @@ FaceSweep::Result FaceSweep::edges(const Eigen::Vector3d& v0, const Eigen::Vecto
     // index of equal times whatever the order it meets triangles in); they only prune.
     const double ceiling = std::min(s_max, best);
     double at = 0, value = 0;
-    if (!minimizeConvex([&](double x, bool right) { return lines.lower(x, right); }, lo, hi, at, value))
+    const auto endLine = [&](int vertex) {
+      return entry[vertex] < 0 ? Line{floor, 0.0} : Line{tau[i][entry[vertex]], slope[entry[vertex]]};
+    };
+    const Line ends[2] = {endLine(i), endLine(j)};
+    if (!minimizeConvex([&](double x, bool right) { return lines.lower(x, right); }, lo, hi, at, value,
+                        lo == 0.0 && hi == 1.0 ? ends : nullptr))
       return Result::kUnknown;
     if (value > ceiling) continue;  // no earlier contact on this edge
     Line d = lines.gap(at, true);
