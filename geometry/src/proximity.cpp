@@ -435,10 +435,22 @@ struct PlacedShape {
     lo.tail<3>() = c + si.local_lo;
   }
   double boxGap(const Eigen::Vector3d& box_lo, const Eigen::Vector3d& box_hi) const {
+    return std::max(objectAxesGap(box_lo, box_hi), shapeAxesGap(box_lo, box_hi));
+  }
+  /// boxGap where it is <= 0 (the box overlaps the shape on all six axes), else some positive
+  /// lower bound of it: the object-frame axes alone when they separate (the rotated ones, most
+  /// of the cost, then skipped). For overlap tests, not for distance bounds.
+  double boxOverlap(const Eigen::Vector3d& box_lo, const Eigen::Vector3d& box_hi) const {
+    const double gap = objectAxesGap(box_lo, box_hi);
+    return gap > 0 ? gap : std::max(gap, shapeAxesGap(box_lo, box_hi));
+  }
+  double objectAxesGap(const Eigen::Vector3d& box_lo, const Eigen::Vector3d& box_hi) const {
+    return (box_lo - hi.head<3>()).cwiseMax(lo.head<3>() - box_hi).maxCoeff();
+  }
+  double shapeAxesGap(const Eigen::Vector3d& box_lo, const Eigen::Vector3d& box_hi) const {
     const Eigen::Vector3d centre = 0.5 * (box_lo + box_hi), half = 0.5 * (box_hi - box_lo);
     const Eigen::Vector3d c = Rt * centre, r = abs_Rt * half;
-    return std::max(((centre - half) - hi.head<3>()).cwiseMax(lo.head<3>() - (centre + half)).maxCoeff(),
-                    ((c - r) - hi.tail<3>()).cwiseMax(lo.tail<3>() - (c + r)).maxCoeff());
+    return ((c - r) - hi.tail<3>()).cwiseMax(lo.tail<3>() - (c + r)).maxCoeff();
   }
   double triangleGap(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                      const Eigen::Vector3d& e2) const {
@@ -622,7 +634,7 @@ bool ObjectProximity::collides(const Shape& shape, const Eigen::Isometry3d& X_ob
   impl_->rays.nearest(
       open, -std::numeric_limits<double>::infinity(),
       [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-        const double gap = placed.boxGap(lo, hi);
+        const double gap = placed.boxOverlap(lo, hi);
         return gap <= 0 && !(convex && axis.separatesBox(lo, hi, kConvexSweepTolerance))
                    ? gap
                    : std::numeric_limits<double>::infinity();
@@ -673,7 +685,7 @@ std::vector<std::pair<int, Eigen::Vector3d>> ObjectProximity::Impl::contacts(
   const PlacedShape placed(si, X);
   const fcl::detail::GJKSolver_libccd<double> solver;
   rays.overlapping(
-      [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return placed.boxGap(lo, hi) <= 0; },
+      [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { return placed.boxOverlap(lo, hi) <= 0; },
       [&](int t, const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) {
         if (placed.triangleGap(v0, e1, e2) > 0) return false;
         Eigen::Vector3d p;
