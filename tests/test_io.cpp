@@ -1,5 +1,6 @@
 // io/: the grasps file round-trips through its reader and writer unchanged, and a file that is
 // not a grasps file of this schema, or has a broken field, is one error naming the field.
+#include <cstdio>
 #include "graspsynth/core/error.hpp"
 #include "graspsynth/geometry/mesh.hpp"
 #include "graspsynth/io/grasps_file.hpp"
@@ -118,6 +119,22 @@ TEST(GraspsFile, NewStatusesAndOlderFilesRead) {
   for (const io::GraspRecord& g : old.grasps) EXPECT_TRUE(g.retreat_direction.isApprox(-g.approach_direction));
   j["run"]["support_plane"] = "q=1";
   expectInputError(j.dump(), "run.support_plane");
+}
+
+// The table's first line gives the whole run's time and the search's rate, the JSON's
+// run.candidates_per_second (candidates over the search time, as bench_planner's), not
+// candidates over the whole time.
+TEST(GraspsFile, TableHeaderGivesTheSearchRate) {
+  const io::GraspsFile f = io::readGraspsFile(planText("parallel-jaw", "box.obj", 300), "plan");
+  ASSERT_GT(f.run.search_time_s, 0.0);
+  ASSERT_GT(f.run.time_s, f.run.search_time_s);
+  const std::string header = io::toTable(f).substr(0, io::toTable(f).find('\n'));
+  char expected[160];
+  std::snprintf(expected, sizeof expected, "%ld candidates in %.2f s (the search %.2f s, %.0f candidates/s)",
+                f.run.candidates_evaluated, f.run.time_s, f.run.search_time_s, f.run.candidates_per_second);
+  EXPECT_NE(header.find(expected), std::string::npos) << header;
+  EXPECT_NEAR(f.run.candidates_per_second, f.run.candidates_evaluated / f.run.search_time_s,
+              1e-6 * f.run.candidates_per_second);
 }
 
 TEST(GraspsFile, BadFilesNameTheField) {

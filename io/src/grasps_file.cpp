@@ -664,9 +664,10 @@ std::string toTable(const GraspsFile& f) {
   char line[512];
   const RunInfo& r = f.run;
   std::snprintf(line, sizeof line,
-                "%s with %s: %zu grasps, %ld candidates in %.2f s (%.0f/s), force-closure rate %.3f\n",
+                "%s with %s: %zu grasps, %ld candidates in %.2f s (the search %.2f s, %.0f candidates/s), "
+                "force-closure rate %.3f\n",
                 f.object.file.c_str(), f.hand.name.c_str(), f.grasps.size(), r.candidates_evaluated,
-                r.time_s, r.time_s > 0 ? r.candidates_evaluated / r.time_s : 0.0, r.force_closure_rate);
+                r.time_s, r.search_time_s, r.candidates_per_second, r.force_closure_rate);
   out << line;
   if (r.support_plane) {
     const Eigen::Vector3d& n = r.support_plane->normal;
