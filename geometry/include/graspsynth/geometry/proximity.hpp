@@ -83,12 +83,15 @@ enum class BvType { OBBRSS, RSS, OBB };
 /// BVHs (built on their first query).
 enum class ObjectTree { Own, Fcl };
 
-/// Defaults are the fastest measured on the shared YCB meshes (benchmarks/bench_geometry.cpp):
-/// for FCL's trees, OBB for collision (about 2x faster than OBBRSS/RSS), RSS for distance (on par with OBBRSS).
+/// FCL's trees default to one OBBRSS tree for both kinds of query: the mesh links' exact check
+/// (the only default user of FCL's trees) asks a few of each, and one OBBRSS tree costs less to
+/// build than an OBB and an RSS tree (303 M against 441 M instructions on the mustard scan) with
+/// the same query costs there. Many primitive collide queries on the FCL reference tree run about
+/// 2x faster on OBB (README table, benchmarks/bench_geometry.cpp); distance is on par.
 struct ProximityOptions {
   ObjectTree object_tree = ObjectTree::Own;
-  BvType collision_bv = BvType::OBB;  ///< BVH used for collide/penetration
-  BvType distance_bv = BvType::RSS;   ///< BVH used for distance (OBB not allowed: no distance)
+  BvType collision_bv = BvType::OBBRSS;  ///< BVH used for collide/penetration
+  BvType distance_bv = BvType::OBBRSS;   ///< BVH used for distance (OBB not allowed: no distance)
   /// Absolute error allowed in distance() for separated shapes, m (FCL abs_err: the BVH
   /// traversal may stop when it cannot improve by more). 0 = exact. 1e-4 measured no faster on
   /// the YCB meshes, so the default is exact.
