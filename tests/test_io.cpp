@@ -1,6 +1,5 @@
 // io/: the grasps file round-trips through its reader and writer unchanged, and a file that is
 // not a grasps file of this schema, or has a broken field, is one error naming the field.
-#include <cstdio>
 #include "graspsynth/core/error.hpp"
 #include "graspsynth/geometry/mesh.hpp"
 #include "graspsynth/io/grasps_file.hpp"
@@ -12,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 using namespace graspsynth;
@@ -128,7 +128,8 @@ TEST(GraspsFile, TableHeaderGivesTheSearchRate) {
   const io::GraspsFile f = io::readGraspsFile(planText("parallel-jaw", "box.obj", 300), "plan");
   ASSERT_GT(f.run.search_time_s, 0.0);
   ASSERT_GT(f.run.time_s, f.run.search_time_s);
-  const std::string header = io::toTable(f).substr(0, io::toTable(f).find('\n'));
+  const std::string table = io::toTable(f);
+  const std::string header = table.substr(0, table.find('\n'));
   char expected[160];
   std::snprintf(expected, sizeof expected, "%ld candidates in %.2f s (the search %.2f s, %.0f candidates/s)",
                 f.run.candidates_evaluated, f.run.time_s, f.run.search_time_s, f.run.candidates_per_second);

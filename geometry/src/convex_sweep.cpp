@@ -424,6 +424,28 @@ double minOf(const double* x, int from, int to) {
 
 }  // namespace
 
+FaceSweep::Leading FaceSweep::leading(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
+                                      const Eigen::Vector3d& e2) const {
+  Leading lv;
+  lv.m = e1.cross(e2);
+  const double mu = lv.m.dot(u_);
+  lv.mn = lv.m.norm();
+  if (!(std::abs(mu) > 1e-12 * lv.mn)) return lv;
+  lv.valid = true;
+  lv.abs_mu = std::abs(mu);
+  lv.n = mu < 0 ? Eigen::Vector3d(-lv.m) : lv.m;
+  lv.lead = polytope_.vertices.col(polytope_.lowest(-lv.n, 0));
+  lv.gap = lv.n.dot(v0) - lv.n.dot(lv.lead);
+  return lv;
+}
+
+bool FaceSweep::Leading::landsInside(const Eigen::Vector3d* w, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                                     const Eigen::Vector3d& u, double at) const {
+  const Eigen::Vector3d q = lead + at * u;
+  return e1.cross(q - w[0]).dot(m) >= 0 && (e2 - e1).cross(q - w[1]).dot(m) >= 0 &&
+         (-e2).cross(q - w[2]).dot(m) >= 0;
+}
+
 FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1,
                                       const Eigen::Vector3d& e2, double s_max, double& s,
                                       Eigen::Vector3d* separating) const {
@@ -470,25 +492,18 @@ FaceSweep::Result FaceSweep::classify(const Eigen::Vector3d& v0, const Eigen::Ve
       return Result::kNone;
     }
   }
-  // The triangle's normal m, oriented along u: the polytope's leading vertex reaches its plane at
-  // lower_tri (within the tolerance at lower_tri_tol).
-  const Eigen::Vector3d m = e1.cross(e2);
-  const double mu = m.dot(u_), mn = m.norm();
-  if (std::abs(mu) > 1e-12 * mn) {
-    const Eigen::Vector3d n = mu < 0 ? Eigen::Vector3d(-m) : m;
-    const Eigen::Vector3d lead = polytope_.vertices.col(polytope_.lowest(-n, 0));
-    const double gap = n.dot(v0) - n.dot(lead);
-    const double lower_tri = gap / std::abs(mu), lower_tri_tol = (gap - tol * mn) / std::abs(mu);
+  // The polytope's leading vertex along the triangle's normal reaches its plane at lower_tri
+  // (within the tolerance at lower_tri_tol).
+  if (const Leading lv = leading(v0, e1, e2); lv.valid) {
+    const double lower_tri = lv.time(), lower_tri_tol = (lv.gap - tol * lv.mn) / lv.abs_mu;
     if (lower_tri_tol > upper_tol) {
-      if (separating && lower_tri_tol > s_max) *separating = -n / mn;
+      if (separating && lower_tri_tol > s_max) *separating = -lv.n / lv.mn;
       return Result::kNone;
     }
     if (lower_tri > lower) {
-      // The leading vertex then, inside the closed triangle (on the inner side of each edge)?
-      const Eigen::Vector3d q = lead + lower_tri * u_;
+      // The leading vertex then, inside the closed triangle?
       s = std::max(lower_tol, lower_tri_tol);
-      if (e1.cross(q - w[0]).dot(m) >= 0 &&
-          (e2 - e1).cross(q - w[1]).dot(m) >= 0 && (-e2).cross(q - w[2]).dot(m) >= 0) {
+      if (lv.landsInside(w, e1, e2, u_, lower_tri)) {
         s = lower_tri;
         return Result::kContact;
       }
@@ -689,17 +704,10 @@ FaceSweep::Result FaceSweep::edges(const Eigen::Vector3d& v0, const Eigen::Vecto
   }
   // Inside the triangle: the polytope's vertex leading along the triangle's normal, where it
   // reaches the plane (classify's test, which it skips where a face bound is as late).
-  const Eigen::Vector3d m = e1.cross(e2);
-  const double mu = m.dot(u_), mn = m.norm();
-  if (std::abs(mu) > 1e-12 * mn) {
-    const Eigen::Vector3d n = mu < 0 ? Eigen::Vector3d(-m) : m;
-    const Eigen::Vector3d lead = polytope_.vertices.col(polytope_.lowest(-n, 0));
-    const double lower_tri = (n.dot(v0) - n.dot(lead)) / std::abs(mu);
-    const Eigen::Vector3d q = lead + lower_tri * u_;
+  if (const Leading lv = leading(v0, e1, e2); lv.valid) {
+    const double lower_tri = lv.time();
     // (Not before the lower bound, less rounding: the vertex then crossed the plane outside.)
-    if (lower_tri >= floor - tol && lower_tri < best && e1.cross(q - w[0]).dot(m) >= 0 &&
-        (e2 - e1).cross(q - w[1]).dot(m) >= 0 && (-e2).cross(q - w[2]).dot(m) >= 0)
-      best = lower_tri;
+    if (lower_tri >= floor - tol && lower_tri < best && lv.landsInside(w, e1, e2, u_, lower_tri)) best = lower_tri;
   }
   if (!(best <= s_max)) return Result::kNone;
   s = std::max(floor, best);

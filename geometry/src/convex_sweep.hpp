@@ -109,6 +109,21 @@ class FaceSweep {
                double s_max, double& s) const;
 
  private:
+  // The polytope's vertex leading along the triangle's normal m = e1 x e2 oriented along u (n),
+  // where it reaches the triangle's plane: at time gap / abs_mu. valid false when u is parallel
+  // to the plane (|m . u| <= 1e-12 |m|).
+  struct Leading {
+    bool valid = false;
+    Eigen::Vector3d m, n, lead;
+    double mn = 0, abs_mu = 0, gap = 0;
+    double time() const { return gap / abs_mu; }
+    // Whether the vertex, at time `at` (moved by at u), lies in the closed triangle w = v0,
+    // v0 + e1, v0 + e2 (on the inner side of each edge).
+    bool landsInside(const Eigen::Vector3d* w, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                     const Eigen::Vector3d& u, double at) const;
+  };
+  Leading leading(const Eigen::Vector3d& v0, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2) const;
+
   const ConvexPolytope& polytope_;
   const Eigen::Vector3d u_;
   const double tolerance_;
