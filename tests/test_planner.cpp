@@ -1730,6 +1730,42 @@ TEST(Distinct, PoseDistanceKnowsTheHandsSymmetry) {
   EXPECT_LT(planner::poseDistance(Eigen::Isometry3d::Identity(), Y, w, jaw.config().symmetry), 0.025);
 }
 
+// poseCloserThan, the search's shortcut for poseDistance < d, answers exactly as the full
+// distance does: over random pose pairs near and far for the three symmetry orders, at
+// thresholds around the distance and at the distance itself (never closer than itself).
+TEST(Distinct, PoseCloserThanAgreesWithPoseDistance) {
+  Rng rng(29);
+  const double w = 0.05;
+  long closer = 0, farther = 0;
+  for (const char* name : {"parallel-jaw", "three-finger"}) {
+    const planner::HandSymmetry sym = planner::loadHand(name).config().symmetry;
+    for (const planner::HandSymmetry& s : {sym, planner::HandSymmetry{}}) {
+      const std::vector<Eigen::Matrix3d> rotations = s.order > 1 ? s.rotations() : std::vector<Eigen::Matrix3d>{};
+      for (int trial = 0; trial < 2000; ++trial) {
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity(), Y = Eigen::Isometry3d::Identity();
+        X.linear() = Eigen::Quaterniond(rng.gaussian(), rng.gaussian(), rng.gaussian(), rng.gaussian()).normalized().toRotationMatrix();
+        X.translation() = Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+        // Y: a small or large turn of X (about its symmetry axis or any), a small or large shift.
+        const Eigen::Vector3d axis = trial % 2 ? s.axis : Eigen::Vector3d(rng.gaussian(), rng.gaussian(), rng.gaussian()).normalized();
+        const double turn = (trial % 3 ? 2 * M_PI / std::max(1, s.order) : 0.0) + rng.uniform(-0.3, 0.3);
+        Y.linear() = X.linear() * Eigen::AngleAxisd(turn, axis).toRotationMatrix();
+        const double reach = trial % 4 ? 0.02 : 0.2;
+        Y.translation() = X.translation() + Eigen::Vector3d(rng.uniform(-reach, reach), rng.uniform(-reach, reach), rng.uniform(-reach, reach));
+        const double d = planner::poseDistance(X, Y, w, s);
+        EXPECT_EQ(planner::poseDistance(X, Y, w, rotations), d);
+        for (const double threshold : {d, std::nextafter(d, 0.0), std::nextafter(d, 1.0), 0.5 * d, 2 * d,
+                                       rng.uniform(0.0, 0.05), 0.025}) {
+          const bool expected = d < threshold;
+          EXPECT_EQ(planner::poseCloserThan(X, Y, w, rotations, threshold), expected) << "trial " << trial;
+          (expected ? closer : farther) += 1;
+        }
+      }
+    }
+  }
+  EXPECT_GT(closer, 5000);
+  EXPECT_GT(farther, 5000);
+}
+
 // --min-distance chooses among the grasps found and does not change the search: the candidate
 // stream (counts, force-closure candidates, the best grasp) is the same for two spacings; no two
 // returned grasps are closer than the spacing under the symmetric distance; fewer grasps than

@@ -87,6 +87,8 @@ void onThreads(int threads, std::atomic<bool>& failed, const std::function<void(
 GraspSearch::GraspSearch(const Hand& hand, const geometry::TriangleMesh& mesh, const PlanOptions& options)
     : hand_(hand),
       options_(options),
+      symmetry_rotations_(hand.config().symmetry.order > 1 ? hand.config().symmetry.rotations()
+                                                           : std::vector<Eigen::Matrix3d>{}),
       t0_(std::chrono::steady_clock::now()),
       mass_(geometry::computeMassProperties(mesh)),
       evaluator_options_(evaluatorOptionsFor(mesh, options)),
@@ -181,7 +183,7 @@ double GraspSearch::elapsed() const { return secondsSince(t0_); }
 bool GraspSearch::farFromAll(const std::vector<Eigen::Isometry3d>& chosen, const Eigen::Isometry3d& X,
                              double distance) const {
   for (const Eigen::Isometry3d& c : chosen)
-    if (poseDistance(c, X, options_.rotation_weight, hand_.config().symmetry) < distance) return false;
+    if (poseCloserThan(c, X, options_.rotation_weight, symmetry_rotations_, distance)) return false;
   return true;
 }
 

@@ -11,12 +11,32 @@ namespace graspsynth::planner {
 
 double poseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double w,
                     const HandSymmetry& symmetry) {
+  return poseDistance(a, b, w, symmetry.order > 1 ? symmetry.rotations() : std::vector<Eigen::Matrix3d>{});
+}
+
+double poseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double w,
+                    const std::vector<Eigen::Matrix3d>& symmetry_rotations) {
   const Eigen::Matrix3d R = a.linear().transpose() * b.linear();
   double angle = std::abs(Eigen::AngleAxisd(R).angle());
-  if (symmetry.order > 1)
-    for (const Eigen::Matrix3d& S : symmetry.rotations())
-      angle = std::min(angle, std::abs(Eigen::AngleAxisd(Eigen::Matrix3d(R * S)).angle()));
+  for (const Eigen::Matrix3d& S : symmetry_rotations)
+    angle = std::min(angle, std::abs(Eigen::AngleAxisd(Eigen::Matrix3d(R * S)).angle()));
   return (a.translation() - b.translation()).norm() + w * angle;
+}
+
+bool poseCloserThan(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double w,
+                    const std::vector<Eigen::Matrix3d>& symmetry_rotations, double distance) {
+  // poseDistance's terms in its order, stopping once the answer is known: the translation's
+  // distance plus w times the least angle, each term >= 0 (rounding keeps the sums monotone).
+  const double t = (a.translation() - b.translation()).norm();
+  if (!(t < distance)) return false;
+  const Eigen::Matrix3d R = a.linear().transpose() * b.linear();
+  double angle = std::abs(Eigen::AngleAxisd(R).angle());
+  if (t + w * angle < distance) return true;
+  for (const Eigen::Matrix3d& S : symmetry_rotations) {
+    angle = std::min(angle, std::abs(Eigen::AngleAxisd(Eigen::Matrix3d(R * S)).angle()));
+    if (t + w * angle < distance) return true;
+  }
+  return false;
 }
 
 const char* toString(StopReason reason) {
