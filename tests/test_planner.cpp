@@ -1740,7 +1740,7 @@ TEST(Distinct, PoseCloserThanAgreesWithPoseDistance) {
   for (const char* name : {"parallel-jaw", "three-finger"}) {
     const planner::HandSymmetry sym = planner::loadHand(name).config().symmetry;
     for (const planner::HandSymmetry& s : {sym, planner::HandSymmetry{}}) {
-      const std::vector<Eigen::Matrix3d> rotations = s.order > 1 ? s.rotations() : std::vector<Eigen::Matrix3d>{};
+      const std::vector<Eigen::Matrix3d> rotations = s.rotations();
       for (int trial = 0; trial < 2000; ++trial) {
         Eigen::Isometry3d X = Eigen::Isometry3d::Identity(), Y = Eigen::Isometry3d::Identity();
         X.linear() = Eigen::Quaterniond(rng.gaussian(), rng.gaussian(), rng.gaussian(), rng.gaussian()).normalized().toRotationMatrix();

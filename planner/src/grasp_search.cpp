@@ -87,8 +87,7 @@ void onThreads(int threads, std::atomic<bool>& failed, const std::function<void(
 GraspSearch::GraspSearch(const Hand& hand, const geometry::TriangleMesh& mesh, const PlanOptions& options)
     : hand_(hand),
       options_(options),
-      symmetry_rotations_(hand.config().symmetry.order > 1 ? hand.config().symmetry.rotations()
-                                                           : std::vector<Eigen::Matrix3d>{}),
+      symmetry_rotations_(hand.config().symmetry.rotations()),
       t0_(std::chrono::steady_clock::now()),
       mass_(geometry::computeMassProperties(mesh)),
       evaluator_options_(evaluatorOptionsFor(mesh, options)),

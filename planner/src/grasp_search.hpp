@@ -90,7 +90,7 @@ class GraspSearch {
 
   const Hand& hand_;
   const PlanOptions& options_;
-  const std::vector<Eigen::Matrix3d> symmetry_rotations_;  ///< for poseDistance (none for order 1)
+  const std::vector<Eigen::Matrix3d> symmetry_rotations_;  ///< the hand's, for poseCloserThan
   const std::chrono::steady_clock::time_point t0_;
   PlanResult result_;
   geometry::MassProperties mass_;

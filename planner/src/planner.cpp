@@ -6,20 +6,30 @@
 #include "graspsynth/core/error.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace graspsynth::planner {
 
+namespace {
+
+// The angle of R^T_a R_b R_k for k = 0, 1, ...: R_0 is the identity (rotations()), so its angle
+// is R's own.
+double turnAngle(const Eigen::Matrix3d& R, const std::vector<Eigen::Matrix3d>& rotations, std::size_t k) {
+  return std::abs(Eigen::AngleAxisd(k == 0 ? R : Eigen::Matrix3d(R * rotations[k])).angle());
+}
+
+}  // namespace
+
 double poseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double w,
                     const HandSymmetry& symmetry) {
-  return poseDistance(a, b, w, symmetry.order > 1 ? symmetry.rotations() : std::vector<Eigen::Matrix3d>{});
+  return poseDistance(a, b, w, symmetry.rotations());
 }
 
 double poseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double w,
                     const std::vector<Eigen::Matrix3d>& symmetry_rotations) {
   const Eigen::Matrix3d R = a.linear().transpose() * b.linear();
-  double angle = std::abs(Eigen::AngleAxisd(R).angle());
-  for (const Eigen::Matrix3d& S : symmetry_rotations)
-    angle = std::min(angle, std::abs(Eigen::AngleAxisd(Eigen::Matrix3d(R * S)).angle()));
+  double angle = turnAngle(R, symmetry_rotations, 0);
+  for (std::size_t k = 1; k < symmetry_rotations.size(); ++k) angle = std::min(angle, turnAngle(R, symmetry_rotations, k));
   return (a.translation() - b.translation()).norm() + w * angle;
 }
 
@@ -30,10 +40,9 @@ bool poseCloserThan(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, doub
   const double t = (a.translation() - b.translation()).norm();
   if (!(t < distance)) return false;
   const Eigen::Matrix3d R = a.linear().transpose() * b.linear();
-  double angle = std::abs(Eigen::AngleAxisd(R).angle());
-  if (t + w * angle < distance) return true;
-  for (const Eigen::Matrix3d& S : symmetry_rotations) {
-    angle = std::min(angle, std::abs(Eigen::AngleAxisd(Eigen::Matrix3d(R * S)).angle()));
+  double angle = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < std::max<std::size_t>(symmetry_rotations.size(), 1); ++k) {
+    angle = std::min(angle, turnAngle(R, symmetry_rotations, k));
     if (t + w * angle < distance) return true;
   }
   return false;

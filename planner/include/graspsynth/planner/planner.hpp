@@ -140,8 +140,8 @@ struct PlanResult {
 /// minimised over the hand's symmetry rotations R_k (TCP frame; none: R_0 = I only).
 double poseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double rotation_weight,
                     const HandSymmetry& symmetry = {});
-/// poseDistance with the symmetry's rotations() given (empty for order 1): the same value,
-/// without recomputing them, for loops over many poses.
+/// poseDistance with the symmetry's rotations() given (HandSymmetry::rotations(), the identity
+/// first): the same value, without recomputing them, for loops over many poses.
 double poseDistance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double rotation_weight,
                     const std::vector<Eigen::Matrix3d>& symmetry_rotations);
 /// poseDistance(a, b, rotation_weight, symmetry_rotations) < distance, exactly, its terms
