@@ -13,9 +13,10 @@
 //    5,500-6,900 candidates/s (one thread) on these scans (README "Planner benchmarks"): its default budget
 //    is 8 batches, all in the first round (rounds after the first refine near the best grasps,
 //    whose candidates close more often and run slower); `--candidates 20000,4000` measures that.
-//    Rep by rep over all the cases, threads 1 and 2 in turn within each (registration order, so
-//    a load spike on this shared machine hits one rep of the cases it overlaps, and the ratios
-//    of hands and of thread counts are measured alike); Google Benchmark reports wall time
+//    Rep by rep over all the cases; within a rep object by object, threads 1 and 2 in turn, and
+//    the hands one after the other for each (registration order, so a load spike on this shared
+//    machine hits one rep of the cases it overlaps, and the runs compared when a hand's rate is
+//    taken against the jaw's, rep by rep, are seconds apart); Google Benchmark reports wall time
 //    (UseRealTime) and process CPU time (all threads) of each call. For one seed the output does
 //    not depend on the thread count, and the table checks it ("same").
 // 2. first_fc/<hand>/<set>/<object>: wall time from the call to the first force-closure
@@ -43,7 +44,8 @@
 //    plan of the rate objects' scans (parallel-jaw 5000 candidates, three-finger 256), one
 //    thread; cost per grasp and per trial against the candidate cost of the same search.
 //
-// After the run: per object and hand the median cand/s at 1 and 2 threads and their ratio, and
+// After the run: per object and hand the median cand/s at 1 and 2 threads and their ratio, a mesh
+// hand's share of the jaw's (the ratio of the medians, and the median of the per-rep ratios), and
 // per hand and mesh set the median time to the first force-closure grasp over objects.
 //
 //   build/bin/bench_planner                         everything (~2.5 min on 2 idle cores)
@@ -219,6 +221,7 @@ struct RateSample {
   double rate = 0, setup_s = 0, cpu_s = 0, wall_s = 0;
   long candidates = 0, force_closure = 0;
   double best_score = 0;
+  int rep = 0;
 };
 // (object, hand) -> threads -> samples, in order of first appearance.
 std::vector<std::pair<std::string, std::string>> rate_order;
@@ -249,6 +252,7 @@ void registerRate(const std::string& object, const std::string& hand_name, int t
       s.candidates = r.candidates_evaluated;
       s.force_closure = r.force_closure_count;
       s.best_score = r.grasps.empty() ? 0.0 : r.grasps.front().score;
+      s.rep = rep;
       state.counters["cand"] = static_cast<double>(s.candidates);
       state.counters["cand_per_s"] = s.rate;
       state.counters["per_core"] = s.rate / threads;
@@ -456,9 +460,10 @@ void registerAll() {
     for (const std::string& object : kRateObjects) rates.push_back({hn, object});
     if (hasMeshReference(hn)) rates.push_back({hn + kMeshReference, kRateObjects.front()});
   }
-  // Rep by rep over all the cases (and 1, 2 threads in turn within each): a load spike on this
-  // shared machine falls on one rep of the cases it overlaps, not on all the reps of one hand,
-  // so the ratios between hands (the Franka hand's share of the jaw's rate) are measured alike.
+  // Rep by rep over all the cases; within a rep object by object, 1 and 2 threads in turn, and
+  // for each the hands one after the other: a load spike on this shared machine falls on one rep
+  // of the cases it overlaps, not on all the reps of one hand, and the runs a ratio between hands
+  // pairs (the Franka hand's share of the jaw's rate, per rep) are seconds apart, not minutes.
   std::vector<std::pair<std::string, std::string>> present;
   for (const auto& [hn, object] : rates) {
     if (fs::exists(ycbRoot() + "/" + object + "/" + kScan))
@@ -466,9 +471,14 @@ void registerAll() {
     else
       std::fprintf(stderr, "bench_planner: %s/%s/%s missing, skipped\n", ycbRoot().c_str(), object.c_str(), kScan);
   }
+  std::vector<std::string> objects;  // in the order they first appear
+  for (const auto& entry : present)
+    if (std::find(objects.begin(), objects.end(), entry.second) == objects.end()) objects.push_back(entry.second);
   for (int rep = 0; rep < settings.reps; ++rep)
-    for (const auto& [hn, object] : present)
-      for (int threads : {1, 2}) registerRate(object, hn, threads, rep);
+    for (const std::string& object : objects)
+      for (int threads : {1, 2})
+        for (const auto& [hn, o] : present)
+          if (o == object) registerRate(object, hn, threads, rep);
   const std::vector<gb::BenchMesh> collected = gb::collectMeshes(ycbRoot(), "m,025_mug=cm");
   std::vector<gb::BenchMesh> scans;
   for (const auto& bm : collected) {
@@ -535,13 +545,34 @@ void printSummary() {
       for (const auto& s : at->second) x.push_back(s.rate);
       return median(x);
     };
+    // The same share rep by rep: each run against the jaw's run seconds before it (same object,
+    // same thread count, same rep); the median and the range of those ratios.
+    auto paired = [&](const std::string& object, const std::string& hn, int threads) {
+      std::vector<double> ratios;
+      const auto a = rate_samples.find({object, hn}), b = rate_samples.find({object, "parallel-jaw"});
+      if (a == rate_samples.end() || b == rate_samples.end()) return ratios;
+      const auto sa = a->second.find(threads), sb = b->second.find(threads);
+      if (sa == a->second.end() || sb == b->second.end()) return ratios;
+      for (const RateSample& x : sa->second)
+        for (const RateSample& y : sb->second)
+          if (x.rep == y.rep && y.rate > 0) ratios.push_back(100 * x.rate / y.rate);
+      return ratios;
+    };
     for (const std::string& hn : kMeshHands) {
       for (const std::string& object : kRateObjects) {
         const double r = rate1(object, hn), jaw = rate1(object, "parallel-jaw");
         const double r2 = rate1(object, hn, 2), jaw2 = rate1(object, "parallel-jaw", 2);
-        if (r > 0 && jaw > 0 && r2 > 0 && jaw2 > 0 && rateBudget(hn) == rateBudget("parallel-jaw"))
+        if (r > 0 && jaw > 0 && r2 > 0 && jaw2 > 0 && rateBudget(hn) == rateBudget("parallel-jaw")) {
           std::printf("%s on %s: %.1f %% (1 thread), %.1f %% (2 threads) of the parallel jaw's cand/s; budgets %ld / %ld\n",
                       hn.c_str(), object.c_str(), 100 * r / jaw, 100 * r2 / jaw2, rateBudget(hn), rateBudget("parallel-jaw"));
+          const std::vector<double> p1 = paired(object, hn, 1), p2 = paired(object, hn, 2);
+          if (!p1.empty() && !p2.empty())
+            std::printf("  rep by rep (each run against the jaw's just before it): median %.1f %% (%.1f-%.1f) with 1 thread, "
+                        "%.1f %% (%.1f-%.1f) with 2; %zu reps\n",
+                        median(p1), *std::min_element(p1.begin(), p1.end()), *std::max_element(p1.begin(), p1.end()),
+                        median(p2), *std::min_element(p2.begin(), p2.end()), *std::max_element(p2.begin(), p2.end()),
+                        p1.size());
+        }
       }
       const double r = rate1(kRateObjects.front(), hn), ref = rate1(kRateObjects.front(), hn + kMeshReference);
       if (r > 0 && ref > 0)
