@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian package graspsynth needs (idempotent) and builds it into build/.
-# Usage: bash scripts/setup.sh [--no-build | --fuzz]
+# Usage: bash scripts/setup.sh [--no-build | --fuzz | --test]
 #   --fuzz: also the clang-16 toolchain of scripts/fuzz.sh (libFuzzer), no build
+#   --test: also what only the tests use (Debian's aarch64 cross compiler, for
+#           scripts/check-aarch64.sh), then the build (scripts/test.sh passes it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -18,6 +20,7 @@ PACKAGES=(
   python3-dev python3-pytest pybind11-dev python3-pybind11 python3-setuptools python3-pip python3-venv
 )
 [ "${1:-}" = "--fuzz" ] && PACKAGES+=(clang-16 libclang-rt-16-dev)
+[ "${1:-}" = "--test" ] && PACKAGES+=(g++-aarch64-linux-gnu)
 
 missing=()
 for p in "${PACKAGES[@]}"; do

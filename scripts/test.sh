@@ -5,7 +5,7 @@
 # Usage: bash scripts/test.sh [--no-sanitize]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh --test
 JOBS=$(nproc)
 ctest --test-dir build --output-on-failure -j "$JOBS"
 # The dataset on a real single-node Slurm cluster (skips, saying why, without root).

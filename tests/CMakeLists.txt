@@ -81,6 +81,11 @@ endif()
 # consumer project of consumer/ configured with find_package(graspsynth), built and run (one
 # small executable). Not in sanitizer or fuzz builds: the consumer is built without their flags.
 if(NOT GRASPSYNTH_SANITIZE AND NOT GRASPSYNTH_FUZZ)
+# The core, geometry, quality and planner sources compile for aarch64 (scripts/check-aarch64.sh:
+# Debian's cross compiler, which `scripts/setup.sh --test` installs; skipped without it).
+add_test(NAME portability.aarch64_compiles
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-aarch64.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(portability.aarch64_compiles PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME cmake_package
   COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}

@@ -1,5 +1,7 @@
 #include "convex_sweep.hpp"
 
+#include "graspsynth/core/simd.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -215,7 +217,7 @@ namespace {
 // the padded coordinate runs of ConvexPolytope::columns; returns the least (NaNs aside). Four at
 // a time: AVX2 where the CPU has it, else SSE2 two by two (as pivotRows in the quality library;
 // no FMA, the same roundings).
-__attribute__((target_clones("avx2", "default")))
+GRASPSYNTH_AVX2_CLONES
 double vertexDots(const double* c, int padded, double dx, double dy, double dz, double* out) {
   using V4 = double __attribute__((vector_size(32)));
   V4 least = V4{} + std::numeric_limits<double>::infinity();
@@ -361,7 +363,7 @@ namespace {
 // n . w - b (Eigen's order of the products: the values of the expression it replaces), exact =
 // g / a (by the reciprocals) and t = exact - tolerance / a. Four at a time: AVX2 where the CPU
 // has it, else SSE2 two by two (as vertexDots; no FMA).
-__attribute__((target_clones("avx2", "default")))
+GRASPSYNTH_AVX2_CLONES
 void faceTimes(const double* nx, const double* ny, const double* nz, const double* b, const double* inv_a,
                const double* tol_inv_a, int padded, const Eigen::Vector3d* w, double* g, double* exact,
                double* t) {
@@ -391,7 +393,7 @@ void faceTimes(const double* nx, const double* ny, const double* nz, const doubl
 // For face planes in runs of `padded` and three points w: out[j][k] = (n_k . w_j - b_k) / a_k (by the
 // reciprocals; 0 where inv_a is 0), the time point j reaches plane k (classify's exact, per
 // point). Four at a time as faceTimes.
-__attribute__((target_clones("avx2", "default")))
+GRASPSYNTH_AVX2_CLONES
 void pointFaceTimes(const double* nx, const double* ny, const double* nz, const double* b, const double* inv_a,
                     int padded, const Eigen::Vector3d* w, double (*out)[FaceSweep::kMaxFaces]) {
   using V4 = double __attribute__((vector_size(32)));

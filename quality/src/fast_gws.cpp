@@ -8,8 +8,12 @@
 // supports K. For the facet of P nearest the origin that gives dist(0, boundary K) = b.
 #include "graspsynth/quality/gws.hpp"
 
+#include "graspsynth/core/simd.hpp"
+
 #include <Eigen/Dense>
+#if GRASPSYNTH_X86_SIMD
 #include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -733,7 +737,7 @@ double linfGauge(const WrenchSet& set, const Vec<D>& mask) {
 // never re-entered), the right-hand side.
 // Pivot of a row-major tableau of `n` rows of width w on (r, j). AVX2 where the CPU has it (the
 // same operations, four at a time: results identical to the SSE2 version; no FMA).
-__attribute__((target_clones("avx2", "default")))
+GRASPSYNTH_AVX2_CLONES
 void pivotRows(double* T, int n, int w, int r, int j) {
   double* pr = T + static_cast<std::ptrdiff_t>(r) * w;
   const double inv = 1.0 / pr[j];
@@ -749,6 +753,7 @@ void pivotRows(double* T, int n, int w, int r, int j) {
 // Dantzig's entering column: the first index of the largest of rc[0, n) when that exceeds
 // `floor`, else -1. The maximum four at a time in AVX2 where the CPU has it (max is exact, so
 // the index found is the same).
+#if GRASPSYNTH_X86_SIMD
 __attribute__((target("avx2"))) double largestAvx2(const double* rc, int n) {
   __m256d m = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
   int j = 0;
@@ -759,12 +764,16 @@ __attribute__((target("avx2"))) double largestAvx2(const double* rc, int n) {
   for (; j < n; ++j) best = std::max(best, rc[j]);
   return best;
 }
+#endif
 int firstLargest(const double* rc, int n, double floor) {
-  static const bool avx2 = __builtin_cpu_supports("avx2");
   double best = -std::numeric_limits<double>::infinity();
+#if GRASPSYNTH_X86_SIMD
+  static const bool avx2 = __builtin_cpu_supports("avx2");
   if (avx2) {
     best = largestAvx2(rc, n);
-  } else {
+  } else
+#endif
+  {
     for (int j = 0; j < n; ++j) best = std::max(best, rc[j]);
   }
   if (!(best > floor)) return -1;
