@@ -536,25 +536,27 @@ void printSummary() {
                   same ? "yes" : "NO");
     }
     // Mesh hands against the parallel jaw on the same scans, and their proxies against the meshes.
-    auto rate1 = [&](const std::string& object, const std::string& hn, int threads = 1) {
+    // A case's samples at a thread count (none when it did not run).
+    const std::vector<RateSample> none;
+    auto samplesOf = [&](const std::string& object, const std::string& hn, int threads) -> const std::vector<RateSample>& {
       const auto it = rate_samples.find({object, hn});
-      if (it == rate_samples.end()) return -1.0;
+      if (it == rate_samples.end()) return none;
       const auto at = it->second.find(threads);
-      if (at == it->second.end() || at->second.empty()) return -1.0;
+      return at == it->second.end() ? none : at->second;
+    };
+    auto rate1 = [&](const std::string& object, const std::string& hn, int threads = 1) {
+      const std::vector<RateSample>& v = samplesOf(object, hn, threads);
+      if (v.empty()) return -1.0;
       std::vector<double> x;
-      for (const auto& s : at->second) x.push_back(s.rate);
+      for (const auto& s : v) x.push_back(s.rate);
       return median(x);
     };
     // The same share rep by rep: each run against the jaw's run seconds before it (same object,
     // same thread count, same rep); the median and the range of those ratios.
     auto paired = [&](const std::string& object, const std::string& hn, int threads) {
       std::vector<double> ratios;
-      const auto a = rate_samples.find({object, hn}), b = rate_samples.find({object, "parallel-jaw"});
-      if (a == rate_samples.end() || b == rate_samples.end()) return ratios;
-      const auto sa = a->second.find(threads), sb = b->second.find(threads);
-      if (sa == a->second.end() || sb == b->second.end()) return ratios;
-      for (const RateSample& x : sa->second)
-        for (const RateSample& y : sb->second)
+      for (const RateSample& x : samplesOf(object, hn, threads))
+        for (const RateSample& y : samplesOf(object, "parallel-jaw", threads))
           if (x.rep == y.rep && y.rate > 0) ratios.push_back(100 * x.rate / y.rate);
       return ratios;
     };

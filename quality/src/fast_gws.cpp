@@ -750,9 +750,13 @@ void pivotRows(double* T, int n, int w, int r, int j) {
   }
 }
 
-// Dantzig's entering column: the first index of the largest of rc[0, n) when that exceeds
-// `floor`, else -1. The maximum four at a time in AVX2 where the CPU has it (max is exact, so
-// the index found is the same).
+// The largest of rc[0, n): four at a time in AVX2 where the CPU has it (max is exact, so the
+// value is the same).
+double largestPlain(const double* rc, int n) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (int j = 0; j < n; ++j) best = std::max(best, rc[j]);
+  return best;
+}
 #if GRASPSYNTH_X86_SIMD
 __attribute__((target("avx2"))) double largestAvx2(const double* rc, int n) {
   __m256d m = _mm256_set1_pd(-std::numeric_limits<double>::infinity());
@@ -764,18 +768,18 @@ __attribute__((target("avx2"))) double largestAvx2(const double* rc, int n) {
   for (; j < n; ++j) best = std::max(best, rc[j]);
   return best;
 }
-#endif
-int firstLargest(const double* rc, int n, double floor) {
-  double best = -std::numeric_limits<double>::infinity();
-#if GRASPSYNTH_X86_SIMD
+double largest(const double* rc, int n) {
   static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2) {
-    best = largestAvx2(rc, n);
-  } else
+  return avx2 ? largestAvx2(rc, n) : largestPlain(rc, n);
+}
+#else
+double largest(const double* rc, int n) { return largestPlain(rc, n); }
 #endif
-  {
-    for (int j = 0; j < n; ++j) best = std::max(best, rc[j]);
-  }
+
+// Dantzig's entering column: the first index of the largest of rc[0, n) when that exceeds
+// `floor`, else -1.
+int firstLargest(const double* rc, int n, double floor) {
+  const double best = largest(rc, n);
   if (!(best > floor)) return -1;
   for (int j = 0;; ++j)
     if (rc[j] == best) return j;
